@@ -1,0 +1,98 @@
+// detfrac_main.cpp — the `detfrac` command line (CLI11): run, check, deck-doc, --version.
+// Parses arguments and hands over to run/; exit codes follow DESIGN.md "Contracts":
+// 0 success, 2 invalid input, 3 numerical failure, 1 anything else.
+#include <omp.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "detfrac/core/deck.hpp"
+#include "detfrac/core/errors.hpp"
+#include "detfrac/core/log.hpp"
+#include "detfrac/core/timer.hpp"
+#include "detfrac/core/version.hpp"
+#include "detfrac/run/pipeline.hpp"
+
+namespace {
+
+int dispatch(int argc, char** argv) {
+  using namespace detfrac;
+  CLI::App app{"detfrac — detonation-driven fracture of notched thin-walled tubes (3D EFG)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("detfrac ") + version() + " (" + git_hash() + ")");
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "More log output");
+
+  std::string case_path;
+  std::string out_dir;
+  std::vector<std::string> sets;
+  int threads = 0;
+
+  auto* run = app.add_subcommand("run", "Run a case: writes resolved.toml, summary.json, history.csv, probes.csv, "
+                                        "particles.pvd + VTU into the output folder");
+  run->add_option("case", case_path, "Case deck (TOML)")->required();
+  run->add_option("--out", out_dir, "Output folder (default: out/<case.name>)");
+  run->add_option("--set", sets, "Override a deck key: key.path=value (TOML value, or a bare string)")->take_all();
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+
+  auto* check = app.add_subcommand("check", "Validate a case and print the resolved deck and derived figures; writes nothing");
+  check->add_option("case", case_path, "Case deck (TOML)")->required();
+  check->add_option("--set", sets, "Override a deck key: key.path=value")->take_all();
+
+  auto* doc = app.add_subcommand("deck-doc", "Print the deck reference (docs/deck.md) generated from the parser's schema");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitInput;
+  }
+  log::init(verbose);
+
+  if (doc->parsed()) {
+    std::cout << deck::markdown_reference();
+    return kExitOk;
+  }
+
+  auto loaded = deck::load_file(case_path, sets);
+  run::require_supported(loaded.value);
+  if (check->parsed()) {
+    std::cout << loaded.resolved_toml << "\n";
+    PhaseTimers timers;
+    auto setup = run::build_setup(loaded.value, timers);
+    run::print_derived(loaded.value, setup, std::cout);
+    return kExitOk;
+  }
+  if (threads > 0) omp_set_num_threads(threads);
+  run::RunOptions opt;
+  opt.out_dir = out_dir.empty() ? std::filesystem::path("out") / loaded.value.meta.name : std::filesystem::path(out_dir);
+  opt.threads = omp_get_max_threads();
+  return run::run_case(loaded.value, loaded.resolved_toml, opt);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return dispatch(argc, argv);
+  } catch (const detfrac::InputError& e) {
+    std::cerr << "detfrac: error: " << e.what() << "\n";
+    return detfrac::kExitInput;
+  } catch (const detfrac::NumericalError& e) {
+    std::cerr << "detfrac: numerical failure: " << e.what() << "\n";
+    return detfrac::kExitNumerical;
+  } catch (const std::exception& e) {
+    std::cerr << "detfrac: failed: " << e.what() << "\n";
+    return detfrac::kExitOther;
+  }
+}

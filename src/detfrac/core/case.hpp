@@ -1,0 +1,101 @@
+// case.hpp — the typed, validated case deck (DESIGN.md "The deck"). SI units throughout.
+// Built only by deck.cpp from the schema table; every later stage reads this and never the TOML tree.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace detfrac {
+
+enum class TubeEnds { clamped, free };
+enum class Basis { quadratic, linear };
+enum class MaterialModel { elastic, thermo_viscoplastic };
+enum class LoadSource { none, static_pressure, step, cj_tz, gas, table };
+enum class FractureCriterion { max_principal, plastic_strain };
+enum class GasSolver { particles, finite_volume };
+enum class Reaction { cv_burn, arrhenius };
+enum class ProbeQuantity {
+  hoop_strain, axial_strain, radial_displacement, pressure, temperature, plastic_strain, effective_stress
+};
+
+struct Probe {
+  std::string name;
+  double z_m = 0.0;
+  double theta_rad = 0.0;
+  double r_m = 0.0;  // resolved to the mean wall radius when the deck leaves it out
+  ProbeQuantity quantity = ProbeQuantity::hoop_strain;
+};
+
+struct Case {
+  std::string source;  // the deck's path, for messages
+
+  struct {
+    std::string name, description;
+  } meta;
+
+  struct {
+    double inner_radius_m, wall_thickness_m, length_m;
+    TubeEnds ends;
+    double outer_radius_m() const { return inner_radius_m + wall_thickness_m; }
+    double mean_radius_m() const { return inner_radius_m + 0.5 * wall_thickness_m; }
+  } tube{};
+
+  struct {
+    bool enabled;
+    double length_m, depth_m, width_m, z_center_m, theta_rad;
+  } notch{};
+
+  struct {
+    int layers;
+    double spacing_m, jitter;
+    std::int64_t seed;
+  } particles{};
+
+  struct {
+    Basis basis;
+    double support_inplane, support_thickness;  // multiples of the in-plane and layer spacings
+  } meshfree{};
+
+  struct {
+    MaterialModel model;
+    double density_kg_m3, youngs_modulus_Pa, poisson_ratio, yield_stress_Pa;
+  } material{};
+
+  struct {
+    LoadSource source;
+    double pressure_Pa, ramp_s, speed_m_s, front_z0_m;
+  } load{};
+
+  struct {
+    double radial_velocity_m_s;
+  } initial{};
+
+  struct {
+    double downstream_velocity_m_s, ramp_s;
+  } boundary{};
+
+  struct {
+    double end_s, safety, damping_1_s;
+  } time{};
+
+  struct {
+    bool enabled;
+    FractureCriterion criterion;
+    double threshold_factor;
+  } fracture{};
+
+  struct {
+    GasSolver solver;
+    Reaction reaction;
+    double initial_pressure_Pa, initial_temperature_K, driver_length_m;
+  } gas{};
+
+  struct {
+    double interval_s;
+    std::vector<std::string> fields;
+  } output{};
+
+  std::vector<Probe> probes;
+};
+
+}  // namespace detfrac

@@ -1,0 +1,856 @@
+// deck.cpp — schema, parser and validator of the case deck (see deck.hpp). toml++ v3.
+#include "detfrac/core/deck.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#define TOML_EXCEPTIONS 1
+#include <toml++/toml.h>
+
+#include "detfrac/core/errors.hpp"
+#include "detfrac/core/version.hpp"
+
+namespace detfrac::deck {
+namespace {
+
+using units::Dimension;
+
+Range any() { return {}; }
+Range positive() { return {0.0, std::nullopt, true, false}; }
+Range non_negative() { return {0.0, std::nullopt, false, false}; }
+Range closed(double a, double b) { return {a, b, false, false}; }
+Range half_open(double a, double b) { return {a, b, false, true}; }
+Range left_open(double a, double b) { return {a, b, true, false}; }
+
+using Apply = std::function<void(Case&, const Value&)>;
+
+KeySpec quantity(std::string path, Dimension dim, std::string def, Range range, std::string doc,
+                 std::function<void(Case&, double)> set) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.kind = Kind::quantity;
+  k.dim = dim;
+  k.default_literal = std::move(def);
+  k.range = range;
+  k.doc = std::move(doc);
+  k.apply = [set](Case& c, const Value& v) { set(c, std::get<double>(v)); };
+  return k;
+}
+
+KeySpec real(std::string path, std::string def, Range range, std::string doc, std::function<void(Case&, double)> set) {
+  KeySpec k = quantity(std::move(path), units::dimensionless(), std::move(def), range, std::move(doc), set);
+  k.kind = Kind::real;
+  return k;
+}
+
+KeySpec integer(std::string path, std::string def, Range range, std::string doc,
+                std::function<void(Case&, std::int64_t)> set) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.kind = Kind::integer;
+  k.default_literal = std::move(def);
+  k.range = range;
+  k.doc = std::move(doc);
+  k.apply = [set](Case& c, const Value& v) { set(c, std::get<std::int64_t>(v)); };
+  return k;
+}
+
+KeySpec boolean(std::string path, std::string def, std::string doc, std::function<void(Case&, bool)> set) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.kind = Kind::boolean;
+  k.default_literal = std::move(def);
+  k.doc = std::move(doc);
+  k.apply = [set](Case& c, const Value& v) { set(c, std::get<bool>(v)); };
+  return k;
+}
+
+// The enum's enumerators must be declared in the order of `choices`.
+KeySpec enumeration(std::string path, std::vector<std::string> choices, std::string def, std::string doc,
+                    std::function<void(Case&, int)> set) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.kind = Kind::enumeration;
+  k.choices = std::move(choices);
+  k.default_literal = "\"" + def + "\"";
+  k.doc = std::move(doc);
+  auto ch = k.choices;
+  k.apply = [set, ch](Case& c, const Value& v) {
+    const auto& s = std::get<std::string>(v);
+    set(c, static_cast<int>(std::find(ch.begin(), ch.end(), s) - ch.begin()));
+  };
+  return k;
+}
+
+KeySpec string(std::string path, std::string def, std::string doc, std::function<void(Case&, const std::string&)> set) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.kind = Kind::string;
+  k.default_literal = "\"" + def + "\"";
+  k.doc = std::move(doc);
+  k.apply = [set](Case& c, const Value& v) { set(c, std::get<std::string>(v)); };
+  return k;
+}
+
+const std::vector<std::string> kOutputFields = {"displacement", "velocity",        "stress",
+                                                "damage",       "temperature",     "plastic_strain",
+                                                "effective_stress", "volume",      "layer"};
+const std::vector<std::string> kProbeQuantities = {"hoop_strain", "axial_strain", "radial_displacement", "pressure",
+                                                   "temperature", "plastic_strain", "effective_stress"};
+
+std::vector<KeySpec> build_schema() {
+  using namespace units;
+  std::vector<KeySpec> s;
+  // [case]
+  s.push_back(string("case.name", "detfrac", "Case name: used for the default output folder `out/<name>` and in summary.json.",
+                     [](Case& c, const std::string& v) { c.meta.name = v; }));
+  s.push_back(string("case.description", "", "Free text describing the case.",
+                     [](Case& c, const std::string& v) { c.meta.description = v; }));
+  // [tube]
+  s.push_back(quantity("tube.inner_radius", length(), "\"19.75 mm\"", positive(), "Inner radius R_i of the tube (Chao: 19.75 mm).",
+                       [](Case& c, double v) { c.tube.inner_radius_m = v; }));
+  s.push_back(quantity("tube.wall_thickness", length(), "\"0.89 mm\"", positive(), "Wall thickness h (Chao: 0.89 mm).",
+                       [](Case& c, double v) { c.tube.wall_thickness_m = v; }));
+  s.push_back(quantity("tube.length", length(), "\"914 mm\"", positive(),
+                       "Length of the specimen tube; z runs from 0 (upstream, ignition side) to this length.",
+                       [](Case& c, double v) { c.tube.length_m = v; }));
+  s.push_back(enumeration("tube.ends", {"clamped", "free"}, "clamped",
+                          "End condition of both end rings: `clamped` holds the end particles fixed, `free` leaves them free.",
+                          [](Case& c, int v) { c.tube.ends = static_cast<TubeEnds>(v); }));
+  // [notch]
+  s.push_back(boolean("notch.enabled", "true", "Cut the axial surface notch; `false` gives an intact tube.",
+                      [](Case& c, bool v) { c.notch.enabled = v; }));
+  s.push_back(quantity("notch.length", length(), "\"50.8 mm\"", positive(),
+                       "Axial length of the notch (Chao: 25.4, 50.8, 76.2 mm). Must be shorter than the tube.",
+                       [](Case& c, double v) { c.notch.length_m = v; }));
+  s.push_back(quantity("notch.depth", length(), "\"0.6 mm\"", positive(),
+                       "Radial depth from the outer surface (Chao: 0.6 mm, leaving a 0.29 mm ligament). At most the wall thickness.",
+                       [](Case& c, double v) { c.notch.depth_m = v; }));
+  s.push_back(quantity("notch.width", length(), "\"0.3 mm\"", positive(),
+                       "Circumferential width of the slot, measured on the outer surface (not reported by Chao; 0.3 mm is a saw cut).",
+                       [](Case& c, double v) { c.notch.width_m = v; }));
+  s.push_back(quantity("notch.z_center", length(), "\"457 mm\"", non_negative(),
+                       "Axial position of the notch centre, from the upstream end. The notch must lie inside the tube.",
+                       [](Case& c, double v) { c.notch.z_center_m = v; }));
+  s.push_back(quantity("notch.theta", angle(), "\"0 deg\"", any(), "Circumferential position of the notch centre line.",
+                       [](Case& c, double v) { c.notch.theta_rad = v; }));
+  // [particles]
+  s.push_back(integer("particles.layers", "3", closed(2, 16),
+                      "Particle layers through the wall (cell-centred, spacing h/layers). Use at least 3 for a quadratic basis.",
+                      [](Case& c, std::int64_t v) { c.particles.layers = static_cast<int>(v); }));
+  s.push_back(quantity("particles.spacing", length(), "\"0.9 mm\"", positive(),
+                       "Target in-plane spacing; rounded so a whole number of particles fits the mean circumference and the length.",
+                       [](Case& c, double v) { c.particles.spacing_m = v; }));
+  s.push_back(real("particles.jitter", "0.0", closed(0.0, 0.3),
+                   "Random displacement of each particle from its lattice site, as a fraction of the local spacing in each of r, theta, z.",
+                   [](Case& c, double v) { c.particles.jitter = v; }));
+  s.push_back(integer("particles.seed", "1", closed(0, 9.0e15), "Seed of the jitter's random numbers.",
+                      [](Case& c, std::int64_t v) { c.particles.seed = v; }));
+  // [meshfree]
+  s.push_back(enumeration("meshfree.basis", {"quadratic", "linear"}, "quadratic",
+                          "MLS basis: quadratic (10 terms, the paper's) or linear (4 terms).",
+                          [](Case& c, int v) { c.meshfree.basis = static_cast<Basis>(v); }));
+  s.push_back(real("meshfree.support_inplane", "2.5", closed(1.0, 6.0),
+                   "In-plane (circumferential and axial) support radius, in multiples of the in-plane spacing.",
+                   [](Case& c, double v) { c.meshfree.support_inplane = v; }));
+  s.push_back(real("meshfree.support_thickness", "2.5", closed(1.0, 6.0),
+                   "Through-wall support radius, in multiples of the layer spacing (efg_notes: use at least 2.5 with 3 layers).",
+                   [](Case& c, double v) { c.meshfree.support_thickness = v; }));
+  // [material]
+  s.push_back(enumeration("material.model", {"elastic", "thermo_viscoplastic"}, "elastic",
+                          "Constitutive law: `elastic` (hyperelastic) or `thermo_viscoplastic` (the paper's; issue 4).",
+                          [](Case& c, int v) { c.material.model = static_cast<MaterialModel>(v); }));
+  s.push_back(quantity("material.density", density(), "\"2719 kg/m^3\"", positive(), "Reference mass density rho_0 (Al 6061-T6: 2719 kg/m^3).",
+                       [](Case& c, double v) { c.material.density_kg_m3 = v; }));
+  s.push_back(quantity("material.youngs_modulus", pressure(), "\"69 GPa\"", positive(), "Young's modulus E at the reference temperature.",
+                       [](Case& c, double v) { c.material.youngs_modulus_Pa = v; }));
+  s.push_back(real("material.poisson_ratio", "0.33", half_open(0.0, 0.5), "Poisson's ratio nu.",
+                   [](Case& c, double v) { c.material.poisson_ratio = v; }));
+  s.push_back(quantity("material.yield_stress", pressure(), "\"275 MPa\"", positive(),
+                       "Initial yield stress sigma_0 (also the reference of `fracture.threshold_factor`).",
+                       [](Case& c, double v) { c.material.yield_stress_Pa = v; }));
+  // [load]
+  s.push_back(enumeration("load.source", {"none", "static", "step", "cj_tz", "gas", "table"}, "none",
+                          "Internal pressure p(z, t) on the inner surface: none; static (uniform, ramped); step (a front moving at "
+                          "`load.speed`); cj_tz (CJ front with Taylor-Zel'dovich expansion); gas (rigid-tube detonation run); "
+                          "table (CSV file).",
+                          [](Case& c, int v) { c.load.source = static_cast<LoadSource>(v); }));
+  s.push_back(quantity("load.pressure", pressure(), "\"3.378 MPa\"", non_negative(), "Amplitude of the `static` and `step` loads.",
+                       [](Case& c, double v) { c.load.pressure_Pa = v; }));
+  s.push_back(quantity("load.ramp", time(), "\"0 s\"", non_negative(), "Rise time of the `static` load (linear ramp).",
+                       [](Case& c, double v) { c.load.ramp_s = v; }));
+  s.push_back(quantity("load.speed", speed(), "\"2374 m/s\"", positive(), "Front speed of the `step` load.",
+                       [](Case& c, double v) { c.load.speed_m_s = v; }));
+  s.push_back(quantity("load.front_z0", length(), "\"0 m\"", any(), "Front position of the `step` load at t = 0 (z = front_z0 + speed t).",
+                       [](Case& c, double v) { c.load.front_z0_m = v; }));
+  // [initial]
+  s.push_back(quantity("initial.radial_velocity", speed(), "\"0 m/s\"", any(), "Uniform outward radial velocity given to every particle at t = 0.",
+                       [](Case& c, double v) { c.initial.radial_velocity_m_s = v; }));
+  // [boundary]
+  s.push_back(quantity("boundary.downstream_velocity", speed(), "\"0 m/s\"", any(),
+                       "Axial velocity prescribed on the downstream end set (the upstream end held), for pull tests.",
+                       [](Case& c, double v) { c.boundary.downstream_velocity_m_s = v; }));
+  s.push_back(quantity("boundary.ramp", time(), "\"1 us\"", non_negative(), "Rise time of `boundary.downstream_velocity`.",
+                       [](Case& c, double v) { c.boundary.ramp_s = v; }));
+  // [time]
+  s.push_back(quantity("time.end", time(), "\"0.4 ms\"", positive(), "Simulated end time.",
+                       [](Case& c, double v) { c.time.end_s = v; }));
+  s.push_back(real("time.safety", "0.8", left_open(0.0, 1.0), "Fraction of the critical time step 2/omega_max used.",
+                   [](Case& c, double v) { c.time.safety = v; }));
+  s.push_back(quantity("time.damping", rate(), "\"0 1/s\"", non_negative(),
+                       "Mass-proportional damping coefficient (f = -damping m v), for reaching static states.",
+                       [](Case& c, double v) { c.time.damping_1_s = v; }));
+  // [fracture]
+  s.push_back(boolean("fracture.enabled", "false", "Break links between particles (issue 6).",
+                      [](Case& c, bool v) { c.fracture.enabled = v; }));
+  s.push_back(enumeration("fracture.criterion", {"max_principal", "plastic_strain"}, "max_principal",
+                          "Link-breaking criterion: maximum principal stress (the paper's) or critical equivalent plastic strain.",
+                          [](Case& c, int v) { c.fracture.criterion = static_cast<FractureCriterion>(v); }));
+  s.push_back(real("fracture.threshold_factor", "3.0", positive(),
+                   "Maximum-principal threshold in multiples of `material.yield_stress` (paper: 3).",
+                   [](Case& c, double v) { c.fracture.threshold_factor = v; }));
+  // [gas]
+  s.push_back(enumeration("gas.solver", {"particles", "finite_volume"}, "particles",
+                          "Rigid-tube detonation solver: meshfree Lagrangian particles (the paper's) or MUSCL-Hancock finite volume.",
+                          [](Case& c, int v) { c.gas.solver = static_cast<GasSolver>(v); }));
+  s.push_back(enumeration("gas.reaction", {"cv_burn", "arrhenius"}, "cv_burn",
+                          "Reaction model: Mader constant-volume burn or one-step Arrhenius.",
+                          [](Case& c, int v) { c.gas.reaction = static_cast<Reaction>(v); }));
+  s.push_back(quantity("gas.initial_pressure", pressure(), "\"100 kPa\"", closed(80e3, 180e3),
+                       "Initial pressure of the C2H4 + 3 O2 mixture (calibrated range of reference_data.md 2b).",
+                       [](Case& c, double v) { c.gas.initial_pressure_Pa = v; }));
+  s.push_back(quantity("gas.initial_temperature", temperature(), "\"295 K\"", closed(295.0, 300.0),
+                       "Initial temperature of the mixture (calibrated range of reference_data.md 2b).",
+                       [](Case& c, double v) { c.gas.initial_temperature_K = v; }));
+  s.push_back(quantity("gas.driver_length", length(), "\"1.52 m\"", non_negative(),
+                       "Length of the detonation tube upstream of the specimen (Chao: 1.52 m).",
+                       [](Case& c, double v) { c.gas.driver_length_m = v; }));
+  // [output]
+  s.push_back(quantity("output.interval", time(), "\"10 us\"", positive(), "Simulated time between particle snapshots (VTU).",
+                       [](Case& c, double v) { c.output.interval_s = v; }));
+  {
+    KeySpec k;
+    k.path = "output.fields";
+    k.kind = Kind::string_list;
+    k.choices = kOutputFields;
+    k.default_literal = "[\"displacement\", \"velocity\", \"stress\", \"damage\", \"temperature\"]";
+    k.doc = "Point fields written to each VTU snapshot, besides the particle positions.";
+    k.apply = [](Case& c, const Value& v) { c.output.fields = std::get<std::vector<std::string>>(v); };
+    s.push_back(std::move(k));
+  }
+  // [provenance] is written into resolved.toml so a run can be traced; it is accepted and ignored on input
+  // so that resolved.toml can be run again as it is.
+  for (const char* key : {"provenance.version", "provenance.git_hash", "provenance.source"}) {
+    s.push_back(string(key, "", "Written by detfrac into resolved.toml; ignored on input.", [](Case&, const std::string&) {}));
+  }
+  return s;
+}
+
+std::vector<KeySpec> build_probe_schema() {
+  using namespace units;
+  std::vector<KeySpec> s;
+  auto probe_key = [](KeySpec k, std::function<void(Probe&, const Value&)> set) {
+    k.apply = nullptr;
+    k.apply_probe = std::move(set);
+    return k;
+  };
+  {
+    KeySpec k;
+    k.path = "name";
+    k.kind = Kind::string;
+    k.doc = "Column name in probes.csv (required, unique; letters, digits and _ only).";
+    s.push_back(probe_key(k, [](Probe& p, const Value& v) { p.name = std::get<std::string>(v); }));
+  }
+  {
+    KeySpec k;
+    k.path = "z";
+    k.kind = Kind::quantity;
+    k.dim = length();
+    k.range = non_negative();
+    k.doc = "Axial position from the upstream end (required; inside the tube).";
+    s.push_back(probe_key(k, [](Probe& p, const Value& v) { p.z_m = std::get<double>(v); }));
+  }
+  {
+    KeySpec k;
+    k.path = "theta";
+    k.kind = Kind::quantity;
+    k.dim = angle();
+    k.default_literal = "\"0 deg\"";
+    k.doc = "Circumferential position (the notch is at `notch.theta`).";
+    s.push_back(probe_key(k, [](Probe& p, const Value& v) { p.theta_rad = std::get<double>(v); }));
+  }
+  {
+    KeySpec k;
+    k.path = "r";
+    k.kind = Kind::quantity;
+    k.dim = length();
+    k.range = positive();
+    k.doc = "Radius; defaults to the mean wall radius. Must lie in the wall.";
+    s.push_back(probe_key(k, [](Probe& p, const Value& v) { p.r_m = std::get<double>(v); }));
+  }
+  {
+    KeySpec k;
+    k.path = "quantity";
+    k.kind = Kind::enumeration;
+    k.choices = kProbeQuantities;
+    k.default_literal = "\"hoop_strain\"";
+    k.doc = "What is recorded.";
+    auto ch = k.choices;
+    s.push_back(probe_key(k, [ch](Probe& p, const Value& v) {
+      p.quantity = static_cast<ProbeQuantity>(std::find(ch.begin(), ch.end(), std::get<std::string>(v)) - ch.begin());
+    }));
+  }
+  return s;
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
+  return out;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// Where a value came from, for messages: "cases/x.toml:12", "--set tube.length", "default".
+struct Origin {
+  std::string text;
+};
+
+std::string format_number(double v) { return fmt::format("{:.6g}", v); }
+
+class Validator {
+ public:
+  explicit Validator(std::string source) : source_(std::move(source)) {}
+
+  std::vector<std::string> errors;
+
+  Origin origin_of(const toml::node& n, const std::string& path) const {
+    auto it = overridden_.find(path);
+    if (it != overridden_.end()) return {source_ + " (--set)"};
+    const auto& src = n.source();
+    if (src.begin.line > 0) return {fmt::format("{}:{}", source_, src.begin.line)};
+    return {source_};
+  }
+
+  void mark_override(const std::string& path) { overridden_.insert(path); }
+  bool is_override(const std::string& path) const {
+    for (const auto& o : overridden_)
+      if (path == o || path.rfind(o + ".", 0) == 0 || path.rfind(o + "[", 0) == 0) return true;
+    return false;
+  }
+
+  void error(const Origin& where, const std::string& path, const std::string& what) {
+    errors.push_back(fmt::format("{}: {}: {}", where.text, path, what));
+  }
+
+  // Converts one node per its spec; returns nullopt (after recording an error) when it does not fit.
+  std::optional<Value> convert(const KeySpec& spec, const toml::node& n, const std::string& path, const Origin& where) {
+    switch (spec.kind) {
+      case Kind::quantity:
+      case Kind::real: {
+        double v = 0.0;
+        const std::string unit = units::si_unit(spec.dim);
+        const std::string example =
+            spec.kind == Kind::quantity ? " (a number in " + unit + ", or a string with units such as " +
+                                              (spec.default_literal.empty() ? "\"1 " + unit + "\"" : spec.default_literal) + ")"
+                                        : " (a number)";
+        if (auto i = n.as_integer()) {
+          v = static_cast<double>(i->get());
+        } else if (auto f = n.as_floating_point()) {
+          v = f->get();
+        } else if (auto s = n.as_string(); s && spec.kind == Kind::quantity) {
+          try {
+            auto q = units::parse_quantity(s->get());
+            if (!(q.dim == spec.dim) && !(q.dim == units::dimensionless())) {
+              error(where, path, fmt::format("expected a {} in {}, got \"{}\" which is a {}", units::describe(spec.dim), unit,
+                                             s->get(), units::describe(q.dim)));
+              return std::nullopt;
+            }
+            v = q.value_si;
+          } catch (const std::invalid_argument& e) {
+            error(where, path, std::string(e.what()) + example);
+            return std::nullopt;
+          }
+        } else {
+          error(where, path, "expected" + example);
+          return std::nullopt;
+        }
+        if (!std::isfinite(v)) {
+          error(where, path, "must be finite");
+          return std::nullopt;
+        }
+        if (!spec.range.contains(v)) {
+          error(where, path,
+                fmt::format("{} {} is out of range; allowed: {}", format_number(v), spec.kind == Kind::quantity ? unit : "",
+                            spec.range.describe(spec.kind == Kind::quantity ? unit : "")));
+          return std::nullopt;
+        }
+        return Value{v};
+      }
+      case Kind::integer: {
+        auto i = n.as_integer();
+        if (!i) {
+          error(where, path, "expected an integer, allowed: " + spec.range.describe(""));
+          return std::nullopt;
+        }
+        if (!spec.range.contains(static_cast<double>(i->get()))) {
+          error(where, path, fmt::format("{} is out of range; allowed: {}", i->get(), spec.range.describe("")));
+          return std::nullopt;
+        }
+        return Value{static_cast<std::int64_t>(i->get())};
+      }
+      case Kind::boolean: {
+        auto b = n.as_boolean();
+        if (!b) {
+          error(where, path, "expected true or false");
+          return std::nullopt;
+        }
+        return Value{b->get()};
+      }
+      case Kind::enumeration: {
+        auto s = n.as_string();
+        if (!s || std::find(spec.choices.begin(), spec.choices.end(), s->get()) == spec.choices.end()) {
+          std::string got = s ? "\"" + s->get() + "\"" : "a value that is not a string";
+          std::string msg = fmt::format("{} is not allowed; allowed: {}", got, join(spec.choices, " | "));
+          if (s)
+            if (auto m = did_you_mean(s->get(), spec.choices)) msg += fmt::format(" (did you mean \"{}\"?)", *m);
+          error(where, path, msg);
+          return std::nullopt;
+        }
+        return Value{s->get()};
+      }
+      case Kind::string: {
+        auto s = n.as_string();
+        if (!s) {
+          error(where, path, "expected a string");
+          return std::nullopt;
+        }
+        return Value{s->get()};
+      }
+      case Kind::string_list: {
+        auto a = n.as_array();
+        if (!a) {
+          error(where, path, "expected an array of strings from: " + join(spec.choices, ", "));
+          return std::nullopt;
+        }
+        std::vector<std::string> out;
+        for (const auto& e : *a) {
+          auto s = e.as_string();
+          if (!s || (!spec.choices.empty() &&
+                     std::find(spec.choices.begin(), spec.choices.end(), s->get()) == spec.choices.end())) {
+            std::string msg = fmt::format("{} is not allowed; allowed: {}", s ? "\"" + s->get() + "\"" : "a non-string",
+                                          join(spec.choices, ", "));
+            if (s)
+              if (auto m = did_you_mean(s->get(), spec.choices)) msg += fmt::format(" (did you mean \"{}\"?)", *m);
+            error(where, path, msg);
+            return std::nullopt;
+          }
+          if (std::find(out.begin(), out.end(), s->get()) == out.end()) out.push_back(s->get());
+        }
+        return Value{out};
+      }
+    }
+    return std::nullopt;
+  }
+
+ private:
+  std::string source_;
+  std::set<std::string> overridden_;
+};
+
+// Parses "key.path=value". The value is a TOML value when it parses as one, else a bare string.
+std::pair<std::vector<std::string>, toml::table> parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set {}: expected key.path=value (e.g. --set tube.length=\"0.2 m\")", text));
+  std::string key = text.substr(0, eq);
+  std::string value = text.substr(eq + 1);
+  while (!key.empty() && key.back() == ' ') key.pop_back();
+  std::vector<std::string> segments;
+  std::stringstream ss(key);
+  for (std::string seg; std::getline(ss, seg, '.');) {
+    if (seg.empty()) throw InputError(fmt::format("--set {}: empty segment in key path '{}'", text, key));
+    segments.push_back(seg);
+  }
+  toml::table holder;
+  try {
+    holder = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    holder = toml::table{};
+    holder.insert_or_assign("v", value);
+  }
+  return {segments, std::move(holder)};
+}
+
+void apply_override(toml::table& root, const std::vector<std::string>& segments, toml::table& holder,
+                    const std::string& text) {
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < segments.size(); ++i) {
+    toml::node* n = t->get(segments[i]);
+    if (!n) {
+      t->insert_or_assign(segments[i], toml::table{});
+      n = t->get(segments[i]);
+    }
+    if (!n->is_table())
+      throw InputError(fmt::format("--set {}: '{}' is not a table in the deck", text, segments[i]));
+    t = n->as_table();
+  }
+  toml::node* v = holder.get("v");
+  v->visit([&](auto&& node) { t->insert_or_assign(segments.back(), std::move(node)); });
+}
+
+std::string literal_of(const toml::node& n) {
+  toml::table t;
+  n.visit([&](auto&& node) { t.insert_or_assign("v", node); });
+  std::ostringstream os;
+  os << toml::toml_formatter(t, toml::format_flags::none);
+  std::string s = os.str();
+  const auto eq = s.find("= ");
+  s = eq == std::string::npos ? s : s.substr(eq + 2);
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+std::string section_of(const std::string& path) { return path.substr(0, path.find('.')); }
+
+void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& where) {
+  auto at = [&](const std::string& key) {
+    auto it = where.find(key);
+    return it == where.end() ? Origin{"default"} : it->second;
+  };
+  const double L = c.tube.length_m;
+  if (c.notch.enabled) {
+    if (c.notch.depth_m > c.tube.wall_thickness_m * (1 + 1e-12))
+      v.error(at("notch.depth"), "notch.depth",
+              fmt::format("the notch ({} m) is deeper than the wall (tube.wall_thickness = {} m); allowed: 0 < depth <= wall",
+                          format_number(c.notch.depth_m), format_number(c.tube.wall_thickness_m)));
+    if (c.notch.length_m >= L)
+      v.error(at("notch.length"), "notch.length",
+              fmt::format("the notch ({} m) must be shorter than the tube (tube.length = {} m)", format_number(c.notch.length_m),
+                          format_number(L)));
+    else if (c.notch.z_center_m - 0.5 * c.notch.length_m < 0 || c.notch.z_center_m + 0.5 * c.notch.length_m > L)
+      v.error(at("notch.z_center"), "notch.z_center",
+              fmt::format("the notch [{}, {}] m runs past the tube ends [0, {}] m; allowed: {} <= z_center <= {} m",
+                          format_number(c.notch.z_center_m - 0.5 * c.notch.length_m),
+                          format_number(c.notch.z_center_m + 0.5 * c.notch.length_m), format_number(L),
+                          format_number(0.5 * c.notch.length_m), format_number(L - 0.5 * c.notch.length_m)));
+    if (c.notch.width_m >= std::numbers::pi * c.tube.outer_radius_m())
+      v.error(at("notch.width"), "notch.width", "the notch is wider than half the outer circumference");
+  }
+  const double circumference = 2 * std::numbers::pi * c.tube.mean_radius_m();
+  if (c.particles.spacing_m > circumference / 8 || c.particles.spacing_m > L / 4)
+    v.error(at("particles.spacing"), "particles.spacing",
+            fmt::format("{} m leaves fewer than 8 particles around or 4 along the tube; allowed: <= {} m",
+                        format_number(c.particles.spacing_m), format_number(std::min(circumference / 8, L / 4))));
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < c.probes.size(); ++i) {
+    auto& p = c.probes[i];
+    const std::string key = fmt::format("probe[{}]", i);
+    if (p.r_m == 0.0) p.r_m = c.tube.mean_radius_m();
+    if (!names.insert(p.name).second) v.error(at(key), key + ".name", fmt::format("probe name \"{}\" is used twice", p.name));
+    if (p.name.empty() || !std::all_of(p.name.begin(), p.name.end(), [](char ch) { return std::isalnum((unsigned char)ch) || ch == '_'; }))
+      v.error(at(key), key + ".name", fmt::format("\"{}\" must be non-empty and use only letters, digits and _", p.name));
+    if (p.z_m > L) v.error(at(key), key + ".z", fmt::format("{} m is outside the tube; allowed: [0, {}] m", format_number(p.z_m), format_number(L)));
+    if (p.r_m < c.tube.inner_radius_m || p.r_m > c.tube.outer_radius_m())
+      v.error(at(key), key + ".r",
+              fmt::format("{} m is outside the wall; allowed: [{}, {}] m", format_number(p.r_m), format_number(c.tube.inner_radius_m),
+                          format_number(c.tube.outer_radius_m())));
+  }
+}
+
+Loaded load_table(toml::table root, const std::string& source, const std::vector<std::string>& overrides) {
+  Validator v(source);
+  for (const auto& o : overrides) {
+    auto [segments, holder] = parse_override(o);
+    std::string path = join(segments, ".");
+    apply_override(root, segments, holder, o);
+    v.mark_override(path);
+  }
+
+  const auto& keys = schema();
+  std::map<std::string, const KeySpec*> by_path;
+  std::set<std::string> sections;
+  std::vector<std::string> all_paths;
+  for (const auto& k : keys) {
+    by_path[k.path] = &k;
+    sections.insert(section_of(k.path));
+    all_paths.push_back(k.path);
+  }
+  all_paths.push_back("probe");
+
+  Case c;
+  c.source = source;
+  std::map<std::string, Origin> where;
+  std::map<std::string, std::string> literal;  // resolved value literals, by path
+
+  auto origin = [&](const toml::node& n, const std::string& path) {
+    return v.is_override(path) ? Origin{source + " (--set)"} : v.origin_of(n, path);
+  };
+
+  // Unknown keys and wrong shapes first, so typos are reported even when other values are fine.
+  for (const auto& [k, node] : root) {
+    const std::string name(k.str());
+    if (name == "probe") continue;
+    if (!sections.count(name)) {
+      std::string msg = "unknown section; allowed: " + join(std::vector<std::string>(sections.begin(), sections.end()), ", ") + ", probe";
+      std::vector<std::string> cand(sections.begin(), sections.end());
+      cand.push_back("probe");
+      if (auto m = did_you_mean(name, cand)) msg += fmt::format(" (did you mean '{}'?)", *m);
+      v.error(origin(node, name), name, msg);
+      continue;
+    }
+    if (!node.is_table()) {
+      v.error(origin(node, name), name, "must be a table ([" + name + "])");
+      continue;
+    }
+    for (const auto& [k2, node2] : *node.as_table()) {
+      const std::string path = name + "." + std::string(k2.str());
+      if (!by_path.count(path)) {
+        std::string msg = "unknown key";
+        std::vector<std::string> in_section;
+        for (const auto& p : all_paths)
+          if (section_of(p) == name) in_section.push_back(p.substr(name.size() + 1));
+        if (auto m = did_you_mean(std::string(k2.str()), in_section)) msg += fmt::format("; did you mean '{}.{}'?", name, *m);
+        else if (auto m2 = did_you_mean(path, all_paths)) msg += fmt::format("; did you mean '{}'?", *m2);
+        msg += "; keys of [" + name + "]: " + join(in_section, ", ");
+        v.error(origin(node2, path), path, msg);
+      }
+    }
+  }
+
+  for (const auto& k : keys) {
+    const toml::node* n = root.at_path(k.path).node();
+    std::optional<Value> val;
+    if (n) {
+      where[k.path] = origin(*n, k.path);
+      val = v.convert(k, *n, k.path, where[k.path]);
+      if (val) literal[k.path] = literal_of(*n);
+    } else {
+      toml::table d = toml::parse("v = " + k.default_literal);
+      val = v.convert(k, *d.get("v"), k.path, Origin{"built-in default"});
+      literal[k.path] = k.default_literal;
+    }
+    if (val) k.apply(c, *val);
+  }
+
+  // [[probe]]
+  std::vector<std::vector<std::pair<std::string, std::string>>> probe_literals;
+  if (const toml::node* pn = root.get("probe")) {
+    const toml::array* arr = pn->as_array();
+    if (!arr || (!arr->empty() && !arr->is_array_of_tables())) {
+      v.error(origin(*pn, "probe"), "probe", "must be an array of tables ([[probe]] blocks, or --set probe=[{name=..., z=...}])");
+    } else {
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        const toml::table& t = *arr->get(i)->as_table();
+        const std::string base = fmt::format("probe[{}]", i);
+        const Origin o = origin(t, "probe");
+        where[base] = o;
+        Probe p;
+        std::vector<std::pair<std::string, std::string>> lits;
+        std::vector<std::string> names;
+        for (const auto& k : probe_schema()) names.push_back(k.path);
+        for (const auto& [k2, node2] : t) {
+          std::string key(k2.str());
+          if (std::find(names.begin(), names.end(), key) == names.end()) {
+            std::string msg = "unknown probe key; allowed: " + join(names, ", ");
+            if (auto m = did_you_mean(key, names)) msg += fmt::format(" (did you mean '{}'?)", *m);
+            v.error(origin(node2, "probe"), base + "." + key, msg);
+          }
+        }
+        for (const auto& k : probe_schema()) {
+          const toml::node* n = t.get(k.path);
+          std::optional<Value> val;
+          if (n) {
+            val = v.convert(k, *n, base + "." + k.path, origin(*n, "probe"));
+            if (val) lits.emplace_back(k.path, literal_of(*n));
+          } else if (!k.default_literal.empty()) {
+            toml::table d = toml::parse("v = " + k.default_literal);
+            val = v.convert(k, *d.get("v"), base + "." + k.path, Origin{"built-in default"});
+            lits.emplace_back(k.path, k.default_literal);
+          } else if (k.path != "r") {
+            v.error(o, base + "." + k.path, "is required (" + k.doc + ")");
+          }
+          if (val) k.apply_probe(p, *val);
+        }
+        c.probes.push_back(p);
+        probe_literals.push_back(lits);
+      }
+    }
+  }
+
+  if (v.errors.empty()) cross_check(c, v, where);
+  if (!v.errors.empty()) {
+    std::string msg = fmt::format("invalid case deck {} ({} problem{}):", source, v.errors.size(), v.errors.size() == 1 ? "" : "s");
+    for (const auto& e : v.errors) msg += "\n  " + e;
+    throw InputError(msg);
+  }
+
+  // resolved.toml: every key in schema order, with the SI value beside each quantity.
+  std::ostringstream out;
+  out << "# resolved.toml — every input of this run, defaults included (detfrac " << version() << ", " << git_hash()
+      << ").\n# Run it again with: detfrac run resolved.toml\n";
+  std::string current;
+  for (const auto& k : keys) {
+    const std::string sec = section_of(k.path);
+    if (sec == "provenance") continue;
+    if (sec != current) {
+      out << "\n[" << sec << "]\n";
+      current = sec;
+    }
+    out << k.path.substr(sec.size() + 1) << " = " << literal.at(k.path);
+    if (k.kind == Kind::quantity) {
+      const toml::node* n = root.at_path(k.path).node();
+      if (n && n->is_string()) {
+        auto q = units::parse_quantity(*n->value<std::string>());
+        out << "  # " << format_number(q.value_si) << " " << units::si_unit(k.dim);
+      }
+    }
+    if (where.count(k.path) == 0) out << "  # default";
+    out << "\n";
+  }
+  for (std::size_t i = 0; i < c.probes.size(); ++i) {
+    out << "\n[[probe]]\n";
+    for (const auto& [key, lit] : probe_literals[i]) out << key << " = " << lit << "\n";
+    bool has_r = false;
+    for (const auto& [key, lit] : probe_literals[i]) has_r = has_r || key == "r";
+    if (!has_r) out << "r = " << format_number(c.probes[i].r_m) << "  # mean wall radius, m\n";
+  }
+  out << "\n[provenance]\nversion = \"" << version() << "\"\ngit_hash = \"" << git_hash() << "\"\nsource = " << literal_of(toml::value<std::string>(source)) << "\n";
+  return Loaded{std::move(c), out.str()};
+}
+
+}  // namespace
+
+bool Range::contains(double v) const {
+  if (lo && (lo_open ? v <= *lo : v < *lo)) return false;
+  if (hi && (hi_open ? v >= *hi : v > *hi)) return false;
+  return true;
+}
+
+std::string Range::describe(const std::string& unit) const {
+  const std::string u = unit.empty() || unit == "1" ? "" : " " + unit;
+  if (!lo && !hi) return "any";
+  if (lo && !hi) return fmt::format("{} {}{}", lo_open ? ">" : ">=", format_number(*lo), u);
+  if (!lo && hi) return fmt::format("{} {}{}", hi_open ? "<" : "<=", format_number(*hi), u);
+  return fmt::format("{}{}, {}{}{}", lo_open ? "(" : "[", format_number(*lo), format_number(*hi), hi_open ? ")" : "]", u);
+}
+
+const std::vector<KeySpec>& schema() {
+  static const std::vector<KeySpec> s = build_schema();
+  return s;
+}
+
+const std::vector<KeySpec>& probe_schema() {
+  static const std::vector<KeySpec> s = build_probe_schema();
+  return s;
+}
+
+std::optional<std::string> did_you_mean(std::string_view word, const std::vector<std::string>& candidates) {
+  std::optional<std::string> best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+Loaded load_text(std::string_view toml_text, const std::string& source_name, const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("invalid case deck {}:{}:{}: {}", source_name, e.source().begin.line, e.source().begin.column,
+                                 std::string(e.description())));
+  }
+  return load_table(std::move(root), source_name, overrides);
+}
+
+Loaded load_file(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fmt::format("cannot read case deck '{}': no such file or not readable", file.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_text(ss.str(), file.string(), overrides);
+}
+
+std::string markdown_reference() {
+  std::ostringstream o;
+  o << "# Case deck reference\n\n"
+       "<!-- generated by `detfrac deck-doc` from the schema in src/detfrac/core/deck.cpp; do not edit by hand. "
+       "The test `deck_doc_in_sync` fails when this file and the parser differ. -->\n\n"
+       "A case is a TOML file. Quantities are SI numbers or strings with units (`\"19.75 mm\"`, `\"275 MPa\"`, "
+       "`\"0.4 ms\"`, `\"30 deg\"`, `\"2719 kg/m^3\"`, `\"896 J/(kg K)\"`); units combine with `*`, `/`, spaces, `^n` and "
+       "parentheses, with the prefixes T G M k c m u n p. Temperatures are absolute (K). Unknown keys are errors. "
+       "Any key can be overridden on the command line with `--set key.path=value` (the value is read as a TOML value, "
+       "or as a bare string when it is not one), with the same validation.\n";
+  std::string current;
+  auto kind_text = [](const KeySpec& k) -> std::string {
+    switch (k.kind) {
+      case Kind::quantity: return units::describe(k.dim) + " (" + units::si_unit(k.dim) + ")";
+      case Kind::real: return "number";
+      case Kind::integer: return "integer";
+      case Kind::boolean: return "boolean";
+      case Kind::enumeration: return "string";
+      case Kind::string: return "string";
+      case Kind::string_list: return "array of strings";
+    }
+    return "";
+  };
+  auto allowed_text = [](const KeySpec& k) -> std::string {
+    switch (k.kind) {
+      case Kind::quantity: return k.range.describe(units::si_unit(k.dim));
+      case Kind::real:
+      case Kind::integer: return k.range.describe("");
+      case Kind::boolean: return "true, false";
+      case Kind::enumeration: return "`" + join(k.choices, "`, `") + "`";
+      case Kind::string: return "any";
+      case Kind::string_list: return "any of `" + join(k.choices, "`, `") + "`";
+    }
+    return "";
+  };
+  auto esc = [](std::string s) {
+    std::string out;
+    for (char ch : s) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    return out;
+  };
+  for (const auto& k : schema()) {
+    const std::string sec = section_of(k.path);
+    if (sec != current) {
+      o << "\n## [" << sec << "]\n\n| key | kind (SI unit) | default | allowed | meaning |\n|---|---|---|---|---|\n";
+      current = sec;
+    }
+    o << "| `" << k.path << "` | " << kind_text(k) << " | `" << esc(k.default_literal.empty() ? "\"\"" : k.default_literal) << "` | "
+      << esc(allowed_text(k)) << " | " << esc(k.doc) << " |\n";
+  }
+  o << "\n## [[probe]] (any number of blocks)\n\nEach block records one quantity at one point every step into `probes.csv` "
+       "(column `time_s`, then one column per probe name).\n\n| key | kind (SI unit) | default | allowed | meaning |\n"
+       "|---|---|---|---|---|\n";
+  for (const auto& k : probe_schema())
+    o << "| `" << k.path << "` | " << kind_text(k) << " | " << (k.default_literal.empty() ? std::string("required") : fmt::format("`{}`", esc(k.default_literal)))
+      << " | " << esc(allowed_text(k)) << " | " << esc(k.doc) << " |\n";
+  o << "\nCross-field rules: the notch must be no deeper than the wall, shorter than the tube and inside it; the spacing must "
+       "leave at least 8 particles around and 4 along the tube; probes must lie in the wall and have unique names.\n";
+  return o.str();
+}
+
+}  // namespace detfrac::deck

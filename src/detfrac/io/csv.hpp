@@ -1,0 +1,23 @@
+// csv.hpp — column-oriented CSV tables (history.csv, probes.csv): a header of named columns with
+// units in the names, rows of full-precision numbers, written atomically.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace detfrac::io {
+
+class CsvTable {
+ public:
+  explicit CsvTable(std::vector<std::string> columns) : columns_(std::move(columns)) {}
+  void add_row(const std::vector<double>& row);  // throws std::invalid_argument on a width mismatch
+  std::size_t rows() const { return data_.size() / std::max<std::size_t>(1, columns_.size()); }
+  const std::vector<std::string>& columns() const { return columns_; }
+  void write(const std::filesystem::path& path) const;
+
+ private:
+  std::vector<std::string> columns_;
+  std::vector<double> data_;
+};
+
+}  // namespace detfrac::io

@@ -1,0 +1,40 @@
+// pipeline.hpp — builds the stages a Case asks for and runs them in order (DESIGN.md "Data flow"):
+// geometry -> neighbours -> (solid, fracture: later issues) -> report. Writes nothing before the deck
+// has validated; every file goes through io::AtomicFile.
+#pragma once
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+
+#include "detfrac/core/case.hpp"
+#include "detfrac/core/timer.hpp"
+#include "detfrac/geometry/tube.hpp"
+#include "detfrac/meshfree/neighbours.hpp"
+
+namespace detfrac::run {
+
+// Everything derived from the Case before time stepping.
+struct Setup {
+  geometry::TubeParticles tube;
+  meshfree::Cylindrical cyl;
+  meshfree::Support support;
+  meshfree::NeighbourList neighbours;
+};
+
+// Throws InputError when the case asks for a capability this build does not have yet.
+void require_supported(const Case& c);
+
+Setup build_setup(const Case& c, PhaseTimers& timers);
+
+// `detfrac check`: the derived figures, human-readable.
+void print_derived(const Case& c, const Setup& s, std::ostream& os);
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  int threads = 1;
+};
+
+// `detfrac run`: returns the exit code. The deck has been validated by the caller.
+int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& opt);
+
+}  // namespace detfrac::run

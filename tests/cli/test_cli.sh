@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# test_cli.sh — the command-line contract of DESIGN.md: exit codes 0/1/2, `check` writes nothing,
+# an invalid deck creates no output folder and leaves an existing one untouched, `run` writes every
+# file the contract lists.  Usage: test_cli.sh <detfrac binary> <source dir>
+set -u
+bin=$1; src=$2
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail=0
+expect() {  # expect <code> <needle or -> <args...>
+  local code=$1 needle=$2; shift 2
+  "$bin" "$@" >out.txt 2>err.txt; local rc=$?
+  if [ "$rc" -ne "$code" ]; then echo "FAIL: detfrac $* -> exit $rc, expected $code"; cat err.txt; fail=1; return; fi
+  if [ "$needle" != "-" ] && ! grep -qF -- "$needle" out.txt err.txt; then
+    echo "FAIL: detfrac $* -> message lacks '$needle'"; cat err.txt; fail=1; return; fi
+  echo "ok: exit $rc: detfrac $*"
+}
+small=(--set 'tube.length="60 mm"' --set 'notch.z_center="30 mm"' --set 'notch.length="25.4 mm"' --set 'particles.spacing="2 mm"')
+
+expect 0 "detfrac" --version
+expect 2 - --no-such-option
+expect 2 "cannot read case deck" check no_such_file.toml
+expect 0 "nodes" check "$src/cases/chao_2in.toml"
+[ -z "$(ls -A | grep -v -e out.txt -e err.txt)" ] || { echo "FAIL: check wrote files: $(ls)"; fail=1; }
+
+cat > typo.toml <<'T'
+[tube]
+inner_radus = "19.75 mm"
+T
+expect 2 "typo.toml:2: tube.inner_radus: unknown key; did you mean 'tube.inner_radius'" run typo.toml --out fresh
+[ ! -e fresh ] || { echo "FAIL: an invalid deck created its output folder"; fail=1; }
+
+mkdir keep && echo "precious" > keep/summary.json
+expect 2 "notch.depth" run "$src/cases/chao_2in.toml" --out keep --set 'notch.depth="1 mm"'
+expect 2 "particles.layers" run "$src/cases/chao_2in.toml" --out keep --set particles.layers=1
+expect 2 "load.source" run "$src/cases/chao_2in.toml" --out keep --set load.source=bogus
+expect 2 "allowed" run "$src/cases/chao_2in.toml" --out keep --set 'tube.length="-1 m"'
+[ "$(cat keep/summary.json)" = "precious" ] && [ "$(ls keep)" = "summary.json" ] || { echo "FAIL: an invalid deck touched existing output"; fail=1; }
+
+expect 0 "results in" run "$src/cases/chao_2in.toml" --out res --threads 1 "${small[@]}" \
+  --set 'probe=[{name="h", z="30 mm", theta="90 deg", quantity="hoop_strain"}]'
+for f in resolved.toml summary.json history.csv probes.csv particles.pvd particles_00000.vtu; do
+  [ -s "res/$f" ] || { echo "FAIL: run did not write $f"; fail=1; }
+done
+head -1 res/probes.csv | grep -qx "time_s,h" || { echo "FAIL: probes.csv header: $(head -1 res/probes.csv)"; fail=1; }
+for k in version case nodes links steps dt_s t_end_s wall_s threads node_steps_per_s; do
+  grep -q "\"$k\"" res/summary.json || { echo "FAIL: summary.json lacks $k"; fail=1; }
+done
+ls -a res | grep -q '\.tmp' && { echo "FAIL: temporary files left in res/"; fail=1; }
+# resolved.toml runs again as it is and gives the same particle count.
+expect 0 "results in" run res/resolved.toml --out res2
+n1=$(grep '"nodes"' res/summary.json); n2=$(grep '"nodes"' res2/summary.json)
+[ "$n1" = "$n2" ] || { echo "FAIL: resolved.toml re-run differs: $n1 vs $n2"; fail=1; }
+exit $fail

@@ -1,0 +1,182 @@
+// test_deck.cpp — the strict case deck: defaults, units, every error class of issue 2 (exit 2 is the
+// InputError mapping, tested end to end in cli/test_cli.sh), --set overrides, resolved.toml round trip.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "detfrac/core/deck.hpp"
+#include "detfrac/core/errors.hpp"
+
+using namespace detfrac;
+
+namespace {
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    deck::load_text(text, "deck.toml", sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_error(const std::string& text, std::initializer_list<const char*> needles,
+                  const std::vector<std::string>& sets = {}) {
+  const std::string msg = error_of(text, sets);
+  ASSERT_FALSE(msg.empty()) << "no error for:\n" << text;
+  for (const char* n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
+}
+
+}  // namespace
+
+TEST(Deck, DefaultsAreChaoTube) {
+  const Case c = deck::load_text("", "empty.toml").value;
+  EXPECT_DOUBLE_EQ(c.tube.inner_radius_m, 0.01975);
+  EXPECT_DOUBLE_EQ(c.tube.wall_thickness_m, 0.00089);
+  EXPECT_DOUBLE_EQ(c.tube.length_m, 0.914);
+  EXPECT_DOUBLE_EQ(c.notch.depth_m, 0.0006);
+  EXPECT_DOUBLE_EQ(c.notch.z_center_m, 0.457);
+  EXPECT_EQ(c.particles.layers, 3);
+  EXPECT_EQ(c.load.source, LoadSource::none);
+  EXPECT_DOUBLE_EQ(c.material.yield_stress_Pa, 275e6);
+  EXPECT_DOUBLE_EQ(c.boundary.ramp_s, 1e-6);
+}
+
+TEST(Deck, UnitsAndSiNumbers) {
+  const Case c = deck::load_text("[tube]\ninner_radius = \"0.75 in\"\nlength = 0.5\n[notch]\ntheta = \"90 deg\"\nz_center=\"25 cm\"\n",
+                                 "d.toml")
+                     .value;
+  EXPECT_NEAR(c.tube.inner_radius_m, 0.01905, 1e-15);
+  EXPECT_DOUBLE_EQ(c.tube.length_m, 0.5);
+  EXPECT_NEAR(c.notch.theta_rad, std::numbers::pi / 2, 1e-15);
+}
+
+TEST(Deck, UnknownKeyWithSuggestionAndLine) {
+  expect_error("[tube]\ninner_radius = \"19 mm\"\ninner_radus = \"1 mm\"\n",
+               {"deck.toml:3", "tube.inner_radus", "unknown key", "did you mean 'tube.inner_radius'"});
+  expect_error("[tueb]\nlength = 1\n", {"deck.toml:1", "tueb", "unknown section", "did you mean 'tube'"});
+}
+
+TEST(Deck, WrongDimensionNamesExpectedUnit) {
+  expect_error("[tube]\nlength = \"3 MPa\"\n", {"deck.toml:2", "tube.length", "expected a length in m", "pressure"});
+}
+
+TEST(Deck, NonPositiveSizes) {
+  expect_error("[tube]\nwall_thickness = \"-0.89 mm\"\n", {"tube.wall_thickness", "out of range", "> 0 m"});
+  expect_error("[particles]\nspacing = 0\n", {"particles.spacing", "> 0 m"});
+  expect_error("[notch]\nlength = \"0 mm\"\n", {"notch.length", "> 0 m"});
+}
+
+TEST(Deck, TooFewLayers) { expect_error("[particles]\nlayers = 1\n", {"deck.toml:2", "particles.layers", "[2, 16]"}); }
+
+TEST(Deck, WrongTypes) {
+  expect_error("[particles]\nlayers = 2.5\n", {"particles.layers", "integer"});
+  expect_error("[notch]\nenabled = \"yes\"\n", {"notch.enabled", "true or false"});
+  expect_error("[case]\nname = 3\n", {"case.name", "string"});
+}
+
+TEST(Deck, UnknownEnumValue) {
+  expect_error("[load]\nsource = \"stepp\"\n", {"load.source", "none | static | step", "did you mean \"step\""});
+  expect_error("[output]\nfields = [\"stres\"]\n", {"output.fields", "did you mean \"stress\""});
+}
+
+TEST(Deck, NotchDeeperThanWall) {
+  expect_error("[notch]\ndepth = \"0.9 mm\"\n", {"deck.toml:2", "notch.depth", "deeper than the wall", "tube.wall_thickness"});
+  EXPECT_EQ(error_of("[notch]\ndepth = \"0.89 mm\"\n"), "");  // a through-wall slot is allowed
+}
+
+TEST(Deck, NotchLongerThanTubeOrOutside) {
+  expect_error("[tube]\nlength = \"40 mm\"\n[notch]\nlength = \"50.8 mm\"\nz_center = \"20 mm\"\n",
+               {"notch.length", "shorter than the tube", "tube.length"});
+  expect_error("[notch]\nz_center = \"10 mm\"\n", {"notch.z_center", "runs past the tube ends", "allowed"});
+}
+
+TEST(Deck, ProbesRequiredKeysAndRanges) {
+  expect_error("[[probe]]\nz = \"1 m\"\n", {"probe[0].name", "required"});
+  expect_error("[[probe]]\nname = \"a\"\nz = \"2 m\"\n", {"probe[0].z", "outside the tube"});
+  expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\nr = \"5 mm\"\n", {"probe[0].r", "outside the wall"});
+  expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\n[[probe]]\nname = \"a\"\nz = \"0.2 m\"\n", {"used twice"});
+  expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\nquantity = \"hoop\"\n", {"probe[0].quantity", "hoop_strain"});
+  expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\nthetta = 1\n", {"probe[0].thetta", "did you mean 'theta'"});
+}
+
+TEST(Deck, ProbeDefaults) {
+  const Case c = deck::load_text("[[probe]]\nname = \"h\"\nz = \"30 mm\"\n", "d.toml").value;
+  ASSERT_EQ(c.probes.size(), 1u);
+  EXPECT_DOUBLE_EQ(c.probes[0].r_m, 0.01975 + 0.000445);
+  EXPECT_EQ(c.probes[0].quantity, ProbeQuantity::hoop_strain);
+}
+
+TEST(Deck, AllProblemsReportedTogether) {
+  const std::string msg = error_of("[tube]\nlenght = 1\n[particles]\nlayers = 0\n");
+  EXPECT_NE(msg.find("2 problems"), std::string::npos) << msg;
+}
+
+TEST(Deck, SyntaxErrorNamesLine) { expect_error("[tube]\nlength = = 3\n", {"deck.toml:2"}); }
+
+TEST(DeckSet, ReachesTypedCaseWithSameValidation) {
+  const Case c = deck::load_text("", "d.toml", {"tube.length=\"0.2 m\"", "notch.z_center=0.1", "particles.layers=4",
+                                                "load.source=static", "notch.enabled=false"})
+                     .value;
+  EXPECT_DOUBLE_EQ(c.tube.length_m, 0.2);
+  EXPECT_DOUBLE_EQ(c.notch.z_center_m, 0.1);
+  EXPECT_EQ(c.particles.layers, 4);
+  EXPECT_EQ(c.load.source, LoadSource::static_pressure);  // bare string fallback
+  EXPECT_FALSE(c.notch.enabled);
+  expect_error("", {"(--set)", "particles.layers", "[2, 16]"}, {"particles.layers=1"});
+  expect_error("", {"(--set)", "tube.lenght", "did you mean 'tube.length'"}, {"tube.lenght=1"});
+  expect_error("", {"load.source", "allowed"}, {"load.source=\"nonsense\""});
+  expect_error("", {"expected key.path=value"}, {"tube.length"});
+}
+
+TEST(DeckSet, UnitsWithoutQuotesFallBackToString) {
+  const Case c = deck::load_text("", "d.toml", {"tube.length=200 mm", "notch.z_center=100 mm"}).value;
+  EXPECT_DOUBLE_EQ(c.tube.length_m, 0.2);
+}
+
+TEST(DeckSet, InlineProbeArray) {
+  const Case c =
+      deck::load_text("[[probe]]\nname = \"old\"\nz = \"1 mm\"\n", "d.toml",
+                      {R"(probe=[{name="h", z="30 mm", theta="90 deg", quantity="hoop_strain"}, {name="u", z="0.1 m", quantity="radial_displacement"}])"})
+          .value;
+  ASSERT_EQ(c.probes.size(), 2u);
+  EXPECT_EQ(c.probes[0].name, "h");
+  EXPECT_DOUBLE_EQ(c.probes[0].z_m, 0.03);
+  EXPECT_NEAR(c.probes[0].theta_rad, std::numbers::pi / 2, 1e-15);
+  EXPECT_EQ(c.probes[1].quantity, ProbeQuantity::radial_displacement);
+}
+
+TEST(DeckResolved, RoundTripGivesTheSameCase) {
+  const auto first = deck::load_text("[tube]\nlength = \"0.3 m\"\n[notch]\nz_center = \"150 mm\"\n[[probe]]\nname = \"h\"\nz = \"30 mm\"\n",
+                                     "d.toml", {"particles.spacing=\"1.2 mm\""});
+  const auto second = deck::load_text(first.resolved_toml, "resolved.toml");
+  const Case& a = first.value;
+  const Case& b = second.value;
+  EXPECT_DOUBLE_EQ(a.tube.length_m, b.tube.length_m);
+  EXPECT_DOUBLE_EQ(a.notch.z_center_m, b.notch.z_center_m);
+  EXPECT_DOUBLE_EQ(a.particles.spacing_m, b.particles.spacing_m);
+  EXPECT_DOUBLE_EQ(a.material.youngs_modulus_Pa, b.material.youngs_modulus_Pa);
+  ASSERT_EQ(b.probes.size(), 1u);
+  EXPECT_DOUBLE_EQ(a.probes[0].r_m, b.probes[0].r_m);
+  EXPECT_NE(first.resolved_toml.find("[provenance]"), std::string::npos);
+  EXPECT_NE(first.resolved_toml.find("git_hash"), std::string::npos);
+  // Every schema key appears in resolved.toml.
+  for (const auto& k : deck::schema()) {
+    if (k.path.rfind("provenance.", 0) == 0) continue;
+    const std::string key = k.path.substr(k.path.find('.') + 1) + " = ";
+    EXPECT_NE(first.resolved_toml.find(key), std::string::npos) << k.path;
+  }
+}
+
+TEST(DeckDoc, DocumentsEveryKey) {
+  const std::string md = deck::markdown_reference();
+  for (const auto& k : deck::schema()) EXPECT_NE(md.find("`" + k.path + "`"), std::string::npos) << k.path;
+  for (const auto& k : deck::probe_schema()) EXPECT_NE(md.find("`" + k.path + "`"), std::string::npos) << k.path;
+}
+
+TEST(DeckDidYouMean, EditDistance) {
+  EXPECT_EQ(deck::did_you_mean("lenght", {"length", "ends"}).value_or(""), "length");
+  EXPECT_FALSE(deck::did_you_mean("zzzzzz", {"length", "ends"}).has_value());
+}
