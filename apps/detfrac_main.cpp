@@ -43,6 +43,14 @@ int dispatch(int argc, char** argv) {
   check->add_option("case", case_path, "Case deck (TOML)")->required();
   check->add_option("--set", sets, "Override a deck key: key.path=value")->take_all();
 
+  std::int64_t bench_nodes = 140000;
+  int bench_layers = 3, bench_steps = 200;
+  auto* bench = app.add_subcommand("bench", "Throughput of the explicit solid solver on an intact Chao tube; last line node_steps_per_s=<value>");
+  bench->add_option("--nodes", bench_nodes, "About this many particles")->check(CLI::Range(std::int64_t{1000}, std::int64_t{100000000}));
+  bench->add_option("--layers", bench_layers, "Layers through the wall")->check(CLI::Range(2, 16));
+  bench->add_option("--steps", bench_steps, "Time steps")->check(CLI::Range(1, 10000000));
+  bench->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+
   auto* doc = app.add_subcommand("deck-doc", "Print the deck reference (docs/deck.md) generated from the parser's schema");
 
   try {
@@ -64,6 +72,9 @@ int dispatch(int argc, char** argv) {
     return kExitOk;
   }
 
+  if (threads > 0) omp_set_num_threads(threads);
+  if (bench->parsed()) return run::run_bench(bench_nodes, bench_layers, bench_steps, omp_get_max_threads(), std::cout);
+
   auto loaded = deck::load_file(case_path, sets);
   run::require_supported(loaded.value);
   if (check->parsed()) {
@@ -73,7 +84,6 @@ int dispatch(int argc, char** argv) {
     run::print_derived(loaded.value, setup, std::cout);
     return kExitOk;
   }
-  if (threads > 0) omp_set_num_threads(threads);
   run::RunOptions opt;
   opt.out_dir = out_dir.empty() ? std::filesystem::path("out") / loaded.value.meta.name : std::filesystem::path(out_dir);
   opt.threads = omp_get_max_threads();

@@ -2,7 +2,9 @@
 add_library(detfrac_lib STATIC
   core/units.cpp core/deck.cpp core/log.cpp core/progress.cpp
   geometry/tube.cpp
-  meshfree/neighbours.cpp
+  meshfree/neighbours.cpp meshfree/mls.cpp
+  load/wall_pressure.cpp
+  solid/solid.cpp solid/probes.cpp
   io/atomic_file.cpp io/vtu.cpp io/csv.cpp
   run/pipeline.cpp run/report.cpp
   ${DETFRAC_VERSION_CPP})

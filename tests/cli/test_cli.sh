@@ -15,7 +15,7 @@ expect() {  # expect <code> <needle or -> <args...>
     echo "FAIL: detfrac $* -> message lacks '$needle'"; cat err.txt; fail=1; return; fi
   echo "ok: exit $rc: detfrac $*"
 }
-small=(--set 'tube.length="60 mm"' --set 'notch.z_center="30 mm"' --set 'notch.length="25.4 mm"' --set 'particles.spacing="2 mm"')
+small=(--set 'tube.length="60 mm"' --set 'notch.z_center="30 mm"' --set 'notch.length="25.4 mm"' --set 'particles.spacing="2 mm"' --set 'time.end="2 us"')
 
 expect 0 "detfrac" --version
 expect 2 - --no-such-option

@@ -22,14 +22,14 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "o"
         sets = [f'tube.length={L}', 'notch.z_center=0.04', f'notch.length={Ln}', 'particles.spacing="1.5 mm"',
-                'output.fields=["displacement", "stress", "volume", "layer"]', 'probe=[]']
+                'output.fields=["displacement", "stress", "volume", "layer"]', 'probe=[]', 'time.end="1 us"', 'output.interval="1 ms"']
         cmd = [binary, "run", str(src / "cases/chao_1in.toml"), "--out", str(out)]
         for s in sets:
             cmd += ["--set", s]
         subprocess.run(cmd, check=True)
         summary = json.loads((out / "summary.json").read_text())
         series = read_pvd(out / "particles.pvd")
-        assert [f.name for _, f in series] == ["particles_00000.vtu"], series
+        assert series[0][1].name == "particles_00000.vtu", series
         v = read_vtu(series[0][1])
 
     n = v["n"]

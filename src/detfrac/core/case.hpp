@@ -54,6 +54,7 @@ struct Case {
   struct {
     Basis basis;
     double support_inplane, support_thickness;  // multiples of the in-plane and layer spacings
+    double stabilisation;                       // coefficient G of the MLS-residual penalty, c = G E / ds^2
   } meshfree{};
 
   struct {
@@ -64,6 +65,8 @@ struct Case {
   struct {
     LoadSource source;
     double pressure_Pa, ramp_s, speed_m_s, front_z0_m;
+    double cj_speed_m_s, cj_pressure_Pa, gamma, initial_pressure_Pa, ignition_distance_m;
+    std::string file;
   } load{};
 
   struct {

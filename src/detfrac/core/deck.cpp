@@ -162,6 +162,10 @@ std::vector<KeySpec> build_schema() {
   s.push_back(real("meshfree.support_thickness", "2.5", closed(1.0, 6.0),
                    "Through-wall support radius, in multiples of the layer spacing (efg_notes: use at least 2.5 with 3 layers).",
                    [](Case& c, double v) { c.meshfree.support_thickness = v; }));
+  s.push_back(real("meshfree.stabilisation", "1.0", closed(0.0, 10.0),
+                   "Coefficient G of the MLS-residual stabilisation of nodal integration, Pi = 1/2 G E/ds^2 sum_J V_J |u_J - u^h(X_J)|^2 "
+                   "(docs/theory.md); 0 switches it off.",
+                   [](Case& c, double v) { c.meshfree.stabilisation = v; }));
   // [material]
   s.push_back(enumeration("material.model", {"elastic", "thermo_viscoplastic"}, "elastic",
                           "Constitutive law: `elastic` (hyperelastic) or `thermo_viscoplastic` (the paper's; issue 4).",
@@ -189,6 +193,22 @@ std::vector<KeySpec> build_schema() {
                        [](Case& c, double v) { c.load.speed_m_s = v; }));
   s.push_back(quantity("load.front_z0", length(), "\"0 m\"", any(), "Front position of the `step` load at t = 0 (z = front_z0 + speed t).",
                        [](Case& c, double v) { c.load.front_z0_m = v; }));
+  s.push_back(quantity("load.cj_speed", speed(), "\"2373.8 m/s\"", positive(),
+                       "`cj_tz`: CJ detonation speed U_CJ (C2H4 + 3 O2 at 100 kPa, 295 K: 2373.8 m/s, reference_data.md 2).",
+                       [](Case& c, double v) { c.load.cj_speed_m_s = v; }));
+  s.push_back(quantity("load.cj_pressure", pressure(), "\"3.378 MPa\"", positive(), "`cj_tz`: CJ pressure p_CJ (absolute).",
+                       [](Case& c, double v) { c.load.cj_pressure_Pa = v; }));
+  s.push_back(real("load.gamma", "1.1387", left_open(1.0, 3.0), "`cj_tz`: ratio of specific heats of the products (one-gamma fit, reference_data.md 2b).",
+                   [](Case& c, double v) { c.load.gamma = v; }));
+  s.push_back(quantity("load.initial_pressure", pressure(), "\"100 kPa\"", positive(),
+                       "`cj_tz`: fill pressure p1 ahead of the front; the wall carries the overpressure p - p1.",
+                       [](Case& c, double v) { c.load.initial_pressure_Pa = v; }));
+  s.push_back(quantity("load.ignition_distance", length(), "\"1.52 m\"", non_negative(),
+                       "`cj_tz`: distance from the closed (ignition) end to the tube's upstream end (Chao: the 1.52 m driver). The front "
+                       "reaches z = 0 at t = 0.",
+                       [](Case& c, double v) { c.load.ignition_distance_m = v; }));
+  s.push_back(string("load.file", "", "`table`: CSV with header `z_m,t0,t1,...` (s) and one row per station `z, p(t0), p(t1), ...` (Pa).",
+                     [](Case& c, const std::string& v) { c.load.file = v; }));
   // [initial]
   s.push_back(quantity("initial.radial_velocity", speed(), "\"0 m/s\"", any(), "Uniform outward radial velocity given to every particle at t = 0.",
                        [](Case& c, double v) { c.initial.radial_velocity_m_s = v; }));

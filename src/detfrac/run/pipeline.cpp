@@ -1,7 +1,9 @@
 // pipeline.cpp — see pipeline.hpp.
 #include "detfrac/run/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <numbers>
 #include <ostream>
@@ -12,7 +14,12 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "detfrac/core/deck.hpp"
 #include "detfrac/core/errors.hpp"
+#include "detfrac/core/progress.hpp"
+#include "detfrac/load/wall_pressure.hpp"
+#include "detfrac/solid/probes.hpp"
+#include "detfrac/solid/solid.hpp"
 #include "detfrac/core/version.hpp"
 #include "detfrac/io/atomic_file.hpp"
 #include "detfrac/io/csv.hpp"
@@ -20,6 +27,7 @@
 #include "detfrac/run/report.hpp"
 
 namespace detfrac::run {
+namespace fs = std::filesystem;
 namespace {
 
 double dilatational_speed(const Case& c) {
@@ -43,16 +51,19 @@ const char* probe_quantity_name(ProbeQuantity q) {
 }  // namespace
 
 void require_supported(const Case& c) {
-  auto missing = [](const std::string& key, const std::string& what) {
-    throw InputError(fmt::format("{}: {} needs the solid solver (issue 3 onwards), which this build does not have yet; "
-                                 "allowed now: the unloaded tube at rest",
-                                 key, what));
+  auto missing = [](const std::string& key, const std::string& what, int issue) {
+    throw InputError(fmt::format("{}: {} is not in this build yet (issue {})", key, what, issue));
   };
-  if (c.load.source != LoadSource::none) missing("load.source", "a load other than \"none\"");
-  if (c.initial.radial_velocity_m_s != 0.0) missing("initial.radial_velocity", "a non-zero initial velocity");
-  if (c.boundary.downstream_velocity_m_s != 0.0) missing("boundary.downstream_velocity", "a prescribed end velocity");
-  if (c.fracture.enabled) missing("fracture.enabled", "fracture");
-  if (c.material.model != MaterialModel::elastic) missing("material.model", "the thermo-viscoplastic model");
+  if (c.load.source == LoadSource::gas) missing("load.source", "the gas-dynamics load \"gas\"", 5);
+  if (c.fracture.enabled) missing("fracture.enabled", "fracture", 6);
+  if (c.material.model != MaterialModel::elastic) missing("material.model", "the thermo-viscoplastic model", 4);
+  for (std::size_t i = 0; i < c.probes.size(); ++i)
+    if (c.probes[i].quantity == ProbeQuantity::temperature || c.probes[i].quantity == ProbeQuantity::plastic_strain)
+      missing(fmt::format("probe[{}].quantity", i), "temperature and plastic strain (thermo-viscoplastic material)", 4);
+  if (c.load.source == LoadSource::table && c.load.file.empty())
+    throw InputError("load.file: load.source = \"table\" needs a CSV file (load.file = \"p_zt.csv\")");
+  if (c.load.source == LoadSource::cj_tz && c.load.cj_pressure_Pa <= c.load.initial_pressure_Pa)
+    throw InputError("load.cj_pressure: must exceed load.initial_pressure");
 }
 
 Setup build_setup(const Case& c, PhaseTimers& timers) {
@@ -77,6 +88,10 @@ Setup build_setup(const Case& c, PhaseTimers& timers) {
                                               cyl.z_m[j]);
       };
     s.neighbours = meshfree::find_neighbours(s.tube.position_m, s.cyl, s.support, blocked);
+  }
+  {
+    auto t = timers.scope("shape functions");
+    s.shapes = meshfree::build_shape_table(s.tube.position_m, s.cyl, s.tube.volume_m3, s.support, s.neighbours, c.meshfree.basis);
   }
   return s;
 }
@@ -105,76 +120,166 @@ void print_derived(const Case& c, const Setup& s, std::ostream& os) {
   fmt::print(os, "links                  {} (neighbours per particle {} to {}, mean {:.1f}, self included)\n",
              s.neighbours.links(), s.neighbours.min_row(), s.neighbours.max_row(),
              t.size() ? static_cast<double>(s.neighbours.index.size()) / static_cast<double>(t.size()) : 0.0);
+  fmt::print(os, "shape functions        {} basis; {} particles fell back to linear; smallest reciprocal condition {:.2e} (particle {})\n",
+             c.meshfree.basis == Basis::quadratic ? "quadratic" : "linear", s.shapes.linear_fallbacks, s.shapes.min_rcond,
+             s.shapes.min_rcond_particle);
   fmt::print(os, "wave speed             dilatational c_d = {:.1f} m/s; layer transit dr/c_d = {:.3g} ns\n", cd,
              1e9 * lat.dr_m / cd);
   fmt::print(os, "mass                   {:.6g} kg\n", vsum * c.material.density_kg_m3);
 }
 
+namespace {
+
+// Point fields of one snapshot, in the order the deck lists them.
+struct Snapshot {
+  std::vector<double> points, displacement, velocity, stress, effective, volume, layer, zeros;
+};
+
+void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, const fs::path& dir, const std::string& name,
+                    io::PvdSeries& pvd) {
+  const std::size_t n = sol.size();
+  Snapshot sn;
+  sn.points.resize(3 * n);
+  sn.displacement.resize(3 * n);
+  sn.velocity.resize(3 * n);
+  sn.stress.resize(6 * n);
+  sn.effective.resize(n);
+  sn.volume = s.tube.volume_m3;
+  sn.layer.resize(n);
+  sn.zeros.assign(n, 0.0);
+  const auto& x = sol.position();
+  const auto& X = sol.reference();
+  const auto& v = sol.velocity();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      sn.points[3 * i + k] = x[i][k];
+      sn.displacement[3 * i + k] = x[i][k] - X[i][k];
+      sn.velocity[3 * i + k] = v[i][k];
+    }
+    const Eigen::Matrix3d sig = sol.cauchy_stress(i);
+    const double comp[6] = {sig(0, 0), sig(1, 1), sig(2, 2), sig(0, 1), sig(1, 2), sig(0, 2)};
+    std::copy(comp, comp + 6, sn.stress.begin() + static_cast<std::ptrdiff_t>(6 * i));
+    const Eigen::Matrix3d dev = sig - sig.trace() / 3.0 * Eigen::Matrix3d::Identity();
+    sn.effective[i] = std::sqrt(1.5 * dev.cwiseProduct(dev).sum());
+    sn.layer[i] = s.tube.layer[i];
+  }
+  std::vector<io::PointField> fields;
+  for (const auto& f : c.output.fields) {
+    if (f == "displacement") fields.push_back({f, 3, sn.displacement});
+    else if (f == "velocity") fields.push_back({f, 3, sn.velocity});
+    else if (f == "stress") fields.push_back({f, 6, sn.stress});
+    else if (f == "effective_stress") fields.push_back({f, 1, sn.effective});
+    else if (f == "volume") fields.push_back({f, 1, sn.volume});
+    else if (f == "layer") fields.push_back({f, 1, sn.layer});
+    else if (f == "damage") fields.push_back({f, 1, sn.zeros});  // no fracture in this build: nothing is broken
+    // temperature and plastic_strain belong to the thermo-viscoplastic material (issue 4)
+  }
+  io::write_vtu(dir / name, sn.points, fields, sol.time_s());
+  pvd.add(sol.time_s(), name);
+}
+
+}  // namespace
+
 int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& opt) {
-  namespace fs = std::filesystem;
   const auto wall_start = std::chrono::steady_clock::now();
   PhaseTimers timers;
   Setup s = build_setup(c, timers);
   const std::size_t n = s.tube.size();
-  spdlog::info("{}: {} particles, {} links", c.meta.name, n, s.neighbours.links());
+  spdlog::info("{}: {} particles, {} links; {} particles on the linear basis", c.meta.name, n, s.neighbours.links(),
+               s.shapes.linear_fallbacks);
+  const auto load = load::make_wall_pressure(c);
+  solid::Solid sol(c, s.tube, s.neighbours, s.shapes, *load);
+  const solid::ProbeSet probes(c, s.tube.position_m, s.cyl, s.tube.volume_m3, s.support);
+  double dt_crit = 0;
+  {
+    auto t = timers.scope("time step");
+    dt_crit = sol.critical_time_step();
+  }
+  const double dt = c.time.safety * dt_crit;
+  sol.set_time_step(dt);
+  const auto total_steps = static_cast<std::int64_t>(std::ceil(c.time.end_s / dt - 1e-9));
+  spdlog::info("load: {}", load->describe());
+  spdlog::info("critical time step {:.4g} ns (power iteration on M^-1 K); dt = {:.4g} ns; {} steps to {:.4g} s", 1e9 * dt_crit,
+               1e9 * dt, total_steps, c.time.end_s);
 
-  // Only now, with a valid deck and a geometry, is anything written.
+  // Only now, with a valid deck and a working set-up, is anything written.
   fs::create_directories(opt.out_dir);
   io::write_text_file(opt.out_dir / "resolved.toml", resolved_toml);
 
-  // The reference state: the tube at rest and unloaded (require_supported() refused anything else), which
-  // is the exact state at every time until the solid solver lands.
-  std::vector<double> points(3 * n), zeros3(3 * n, 0.0), zeros1(n, 0.0), zeros6(6 * n, 0.0), volume(n), layer(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) points[3 * i + k] = s.tube.position_m[i][k];
-    volume[i] = s.tube.volume_m3[i];
-    layer[i] = s.tube.layer[i];
-  }
-  {
+  io::PvdSeries pvd(opt.out_dir / "particles.pvd");
+  io::CsvTable history(
+      {"time_s", "kinetic_J", "strain_energy_J", "internal_work_J", "external_work_J", "damping_work_J", "energy_error"});
+  std::vector<std::string> cols{"time_s"};
+  for (const auto& name : probes.names()) cols.push_back(name);
+  io::CsvTable probe_table(cols);
+  std::vector<double> peak(probes.size(), -std::numeric_limits<double>::infinity());
+  std::vector<double> peak_time(probes.size(), 0.0);
+  double imbalance_max_J = 0;  // energy_error_max = this / the largest energy of the run
+  auto record = [&]() {
     auto t = timers.scope("output");
-    std::vector<io::PointField> fields;
-    for (const auto& f : c.output.fields) {
-      if (f == "displacement" || f == "velocity") fields.push_back({f, 3, zeros3});
-      else if (f == "stress") fields.push_back({f, 6, zeros6});
-      else if (f == "volume") fields.push_back({f, 1, volume});
-      else if (f == "layer") fields.push_back({f, 1, layer});
-      else if (f == "temperature") fields.push_back({f, 1, zeros1});  // no thermal model yet: temperature change
-      else fields.push_back({f, 1, zeros1});
+    const auto& e = sol.energies();
+    // The balance is meaningless while nothing has moved; count it once the work is non-trivial.
+    const double err = e.scale_J > 0 ? e.balance_error() : 0.0;
+    imbalance_max_J = std::max(imbalance_max_J, std::abs(e.imbalance_J()));
+    history.add_row({sol.time_s(), e.kinetic_J, e.strain_energy_J, e.internal_work_J, e.external_work_J, e.damping_work_J, err});
+    std::vector<double> row{sol.time_s()};
+    const auto vals = probes.values(sol, *load);
+    for (std::size_t k = 0; k < vals.size(); ++k) {
+      row.push_back(vals[k]);
+      if (vals[k] > peak[k]) {
+        peak[k] = vals[k];
+        peak_time[k] = sol.time_s();
+      }
     }
-    const std::string name = "particles_00000.vtu";
-    io::write_vtu(opt.out_dir / name, points, fields, 0.0);
-    io::PvdSeries pvd(opt.out_dir / "particles.pvd");
-    pvd.add(0.0, name);
-
-    io::CsvTable history({"time_s", "kinetic_J", "internal_J", "external_work_J", "energy_error"});
-    history.add_row({0.0, 0.0, 0.0, 0.0, 0.0});
-    history.write(opt.out_dir / "history.csv");
-
-    std::vector<std::string> cols{"time_s"};
-    std::vector<double> row{0.0};
-    for (const auto& p : c.probes) {
-      cols.push_back(p.name);
-      // Reference state: every strain, displacement and stress is zero and no pressure acts.
-      row.push_back(p.quantity == ProbeQuantity::temperature ? std::nan("") : 0.0);
+    probe_table.add_row(row);
+  };
+  int frame = 0;
+  auto snapshot = [&]() {
+    auto t = timers.scope("output");
+    write_snapshot(c, s, sol, opt.out_dir, fmt::format("particles_{:05d}.vtu", frame++), pvd);
+  };
+  record();
+  snapshot();
+  double next_output = c.output.interval_s;
+  Progress progress(c.meta.name, c.time.end_s);
+  std::string failure;
+  try {
+    while (sol.steps() < total_steps) {
+      sol.step(timers);
+      record();
+      if (sol.time_s() >= next_output - 1e-3 * dt || sol.steps() == total_steps) {
+        snapshot();
+        next_output += c.output.interval_s;
+      }
+      progress.update(sol.time_s(), sol.steps());
     }
-    io::CsvTable probes(cols);
-    probes.add_row(row);
-    probes.write(opt.out_dir / "probes.csv");
+  } catch (const NumericalError& e) {
+    failure = e.what();
+    sol.restore_last_good();
+    write_snapshot(c, s, sol, opt.out_dir, fmt::format("particles_{:05d}.vtu", frame++), pvd);
   }
+  progress.finish();
+  history.write(opt.out_dir / "history.csv");
+  probe_table.write(opt.out_dir / "probes.csv");
 
+  const double energy_error_max = sol.energies().scale_J > 0 ? imbalance_max_J / sol.energies().scale_J : 0.0;
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  double step_s = 0;
+  for (const char* ph : {"kinematics+material", "forces", "load", "update"}) step_s += timers.seconds(ph);
+  const double node_steps_per_s = step_s > 0 ? static_cast<double>(n) * static_cast<double>(sol.steps()) / step_s : 0.0;
   nlohmann::ordered_json j;
   j["version"] = version();
   j["git_hash"] = git_hash();
   j["case"] = c.meta.name;
   j["nodes"] = n;
   j["links"] = s.neighbours.links();
-  j["steps"] = 0;
-  j["dt_s"] = 0.0;
-  j["t_end_s"] = 0.0;
+  j["steps"] = sol.steps();
+  j["dt_s"] = dt;
+  j["t_end_s"] = sol.time_s();
   j["wall_s"] = wall_s;
   j["threads"] = opt.threads;
-  j["node_steps_per_s"] = 0.0;
+  j["node_steps_per_s"] = node_steps_per_s;
+  if (!failure.empty()) j["failed"] = failure;
   {
     double vsum = 0;
     for (double v : s.tube.volume_m3) vsum += v;
@@ -188,21 +293,64 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     g["notch_volume_m3"] = s.tube.notch_volume_m3;
     g["inner_particles"] = s.tube.inner.size();
   }
-  j["probes"] = nlohmann::ordered_json::array();
-  for (const auto& p : c.probes)
-    j["probes"].push_back({{"name", p.name}, {"quantity", probe_quantity_name(p.quantity)}, {"z_m", p.z_m},
-                           {"theta_rad", p.theta_rad}, {"r_m", p.r_m}});
+  {
+    auto& sj = j["solid"];
+    sj["critical_dt_s"] = dt_crit;
+    sj["mass_kg"] = sol.mass_kg();
+    sj["linear_fallbacks"] = s.shapes.linear_fallbacks;
+    sj["energy_error_max"] = energy_error_max;
+    sj["load"] = load->describe();
+    auto& pj = sj["probes"];
+    pj = nlohmann::ordered_json::object();
+    const auto names = probes.names();
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const auto& p = c.probes[k];
+      pj[names[k]] = {{"quantity", probe_quantity_name(p.quantity)}, {"z_m", p.z_m}, {"theta_rad", p.theta_rad}, {"r_m", p.r_m},
+                      {"peak", peak[k]}, {"peak_time_s", peak_time[k]}};
+    }
+  }
   auto& tj = j["timers_s"];
   for (const auto& name : timers.names()) tj[name] = timers.seconds(name);
   io::write_text_file(opt.out_dir / "summary.json", j.dump(2) + "\n");
 
   {
     auto t = timers.scope("pictures");
-    if (make_pictures(opt.out_dir)) spdlog::info("pictures: lattice_notch.png");
+    if (make_pictures(opt.out_dir)) spdlog::info("pictures made in {}", opt.out_dir.string());
   }
-  for (const auto& name : timers.names()) spdlog::info("  {:<12} {:8.3f} s", name, timers.seconds(name));
-  spdlog::info("no time stepping: the solid solver has not landed (issue 3); wrote the reference state");
+  for (const auto& name : timers.names()) spdlog::info("  {:<20} {:9.3f} s", name, timers.seconds(name));
+  spdlog::info("{} steps, node-steps/s = {:.4g}, energy balance error max {:.2e}", sol.steps(), node_steps_per_s, energy_error_max);
   spdlog::info("results in {}", fs::absolute(opt.out_dir).lexically_normal().string());
+  if (!failure.empty()) {
+    spdlog::error("{}", failure);
+    spdlog::error("the last good state was written as the last snapshot of particles.pvd");
+    return kExitNumerical;
+  }
+  return kExitOk;
+}
+
+int run_bench(std::int64_t nodes, int layers, int steps, int threads, std::ostream& os) {
+  // Intact Chao tube; spacing from N ≈ 2π R̄ L layers / s².
+  const double Rm = 0.01975 + 0.000445, L = 0.914;
+  const double spacing = std::sqrt(2 * std::numbers::pi * Rm * L * layers / static_cast<double>(nodes));
+  auto loaded = deck::load_text("", "bench", {fmt::format("particles.spacing={}", spacing), fmt::format("particles.layers={}", layers),
+                                             "notch.enabled=false", "initial.radial_velocity=\"1 m/s\"", "case.name=\"bench\""});
+  const Case& c = loaded.value;
+  PhaseTimers setup_timers, timers;
+  Setup s = build_setup(c, setup_timers);
+  const auto load = load::make_wall_pressure(c);
+  solid::Solid sol(c, s.tube, s.neighbours, s.shapes, *load);
+  // A fixed, safe step: the benchmark measures throughput, not the time-step estimate.
+  sol.set_time_step(0.3 * s.tube.lattice.dr_m / 6132.0);
+  for (int k = 0; k < steps; ++k) sol.step(timers);
+  double step_s = 0;
+  for (const auto& name : timers.names()) step_s += timers.seconds(name);
+  const double rate = static_cast<double>(s.tube.size()) * steps / step_s;
+  fmt::print(os, "bench: {} particles ({} x {} x {}), {} links, {} steps, {} threads\n", s.tube.size(), s.tube.lattice.n_theta,
+             s.tube.lattice.n_z, layers, s.neighbours.links(), steps, threads);
+  for (const auto& name : setup_timers.names()) fmt::print(os, "  setup {:<22} {:9.3f} s\n", name, setup_timers.seconds(name));
+  for (const auto& name : timers.names())
+    fmt::print(os, "  step  {:<22} {:9.3f} s  {:5.1f} %\n", name, timers.seconds(name), 100 * timers.seconds(name) / step_s);
+  fmt::print(os, "node_steps_per_s={:.6g}\n", rate);
   return kExitOk;
 }
 

@@ -9,6 +9,7 @@
 #include "detfrac/core/case.hpp"
 #include "detfrac/core/timer.hpp"
 #include "detfrac/geometry/tube.hpp"
+#include "detfrac/meshfree/mls.hpp"
 #include "detfrac/meshfree/neighbours.hpp"
 
 namespace detfrac::run {
@@ -19,6 +20,7 @@ struct Setup {
   meshfree::Cylindrical cyl;
   meshfree::Support support;
   meshfree::NeighbourList neighbours;
+  meshfree::ShapeTable shapes;
 };
 
 // Throws InputError when the case asks for a capability this build does not have yet.
@@ -36,5 +38,9 @@ struct RunOptions {
 
 // `detfrac run`: returns the exit code. The deck has been validated by the caller.
 int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& opt);
+
+// `detfrac bench`: an intact Chao tube of about `nodes` particles, `steps` explicit steps under a uniform
+// radial kick; prints the per-phase timers and, last, `node_steps_per_s=<value>`.
+int run_bench(std::int64_t nodes, int layers, int steps, int threads, std::ostream& os);
 
 }  // namespace detfrac::run

@@ -1,0 +1,42 @@
+// wall_pressure.hpp — the WallPressure interface p(z, t) that loads the tube's inner surface, and
+// its analytic and tabulated sources (DESIGN.md load/). z is measured from the tube's upstream end,
+// t from the start of the solid run. The solid never knows which source produced p.
+//
+// Sources:
+//   static  p(t) = p0 min(1, t/ramp)
+//   step    p = p0 where z ≤ z0 + U t, else 0 (a pressure front moving downstream)
+//   cj_tz   Chapman–Jouguet front followed by the Taylor–Zel'dovich expansion from a closed end
+//           (reference_data.md §3; Wintenberger et al.). The ignition (closed) end lies
+//           `ignition_distance` upstream of z = 0 and the front reaches z = 0 at t = 0, so a station at
+//           distance x = ignition_distance + z from the closed end sees t_ign = t + ignition_distance/U.
+//   table   CSV p(z, t) on a rectangular grid, bilinear in between (gas runs; load.file)
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "detfrac/core/case.hpp"
+
+namespace detfrac::load {
+
+class WallPressure {
+ public:
+  virtual ~WallPressure() = default;
+  virtual double pressure_Pa(double z_m, double t_s) const = 0;
+  virtual std::string describe() const = 0;
+};
+
+// One-γ CJ state and the Taylor–Zel'dovich wave behind it (reference_data.md §3).
+struct CjTaylor {
+  double U_m_s, p_cj_Pa, gamma, p1_Pa;
+  double u_cj_m_s() const;   // particle speed behind the front, from the one-γ jump conditions
+  double c_cj_m_s() const;   // sound speed behind the front, U − u_CJ (CJ condition)
+  double c3_m_s() const;     // sound speed of the plateau
+  double p3_Pa() const;      // plateau pressure
+  // Pressure at distance x from the closed end, time t after ignition.
+  double pressure_Pa(double x_m, double t_s) const;
+};
+
+std::unique_ptr<WallPressure> make_wall_pressure(const Case& c);
+
+}  // namespace detfrac::load

@@ -1,0 +1,331 @@
+// solid.cpp — see solid.hpp.
+#include "detfrac/solid/solid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <random>
+
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include "detfrac/core/errors.hpp"
+
+namespace detfrac::solid {
+
+double Energies::balance_error() const {
+  return std::abs(imbalance_J()) / std::max(scale_J, 1e-300);
+}
+
+Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree::NeighbourList& nbrs,
+             const meshfree::ShapeTable& shapes, const load::WallPressure& load)
+    : case_(c), nbrs_(nbrs), shapes_(shapes), load_(load),
+      law_(material::NeoHookean::from_young(c.material.youngs_modulus_Pa, c.material.poisson_ratio)) {
+  const std::size_t n = tube.size();
+  X_ = tube.position_m;
+  x_ = X_;
+  v_half_.assign(n, Eigen::Vector3d::Zero());
+  f_int_.assign(n, Eigen::Vector3d::Zero());
+  f_ext_.assign(n, Eigen::Vector3d::Zero());
+  F_.assign(n, Eigen::Matrix3d::Identity());
+  VP_.assign(n, Eigen::Matrix3d::Zero());
+  VcR_.assign(n, Eigen::Vector3d::Zero());
+  volume_ = tube.volume_m3;
+  mass_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) mass_[i] = c.material.density_kg_m3 * volume_[i];
+  inner_ = tube.inner;
+  inner_area_ = tube.inner_area_m2;
+  inner_normal_ = tube.inner_normal;
+  const double ds = std::sqrt(c.tube.mean_radius_m() * tube.lattice.dtheta_rad * tube.lattice.dz_m);
+  stab_c_ = c.meshfree.stabilisation * c.material.youngs_modulus_Pa / (ds * ds);
+
+  fixed_.assign(n, 0);
+  const bool pull = c.boundary.downstream_velocity_m_s != 0.0;
+  if (c.tube.ends == TubeEnds::clamped || pull)
+    for (auto i : tube.upstream_end) fixed_[static_cast<std::size_t>(i)] = 1;
+  if (c.tube.ends == TubeEnds::clamped)
+    for (auto i : tube.downstream_end) fixed_[static_cast<std::size_t>(i)] = 1;
+  if (pull)
+    for (auto i : tube.downstream_end) fixed_[static_cast<std::size_t>(i)] = 2;
+  for (std::size_t i = 0; i < n; ++i)
+    if (fixed_[i]) fixed_list_.push_back(static_cast<std::int32_t>(i));
+
+  if (c.initial.radial_velocity_m_s != 0.0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d er(X_[i].x(), X_[i].y(), 0.0);
+      v_half_[i] = c.initial.radial_velocity_m_s * er.normalized();
+    }
+    apply_constraints(v_half_, 0.0);
+  }
+  good_x_ = x_;
+  good_v_ = v_half_;
+}
+
+double Solid::mass_kg() const {
+  double m = 0;
+  for (double v : mass_) m += v;
+  return m;
+}
+
+Eigen::Matrix3d Solid::cauchy_stress(std::size_t i) const {
+  const double J = F_[i].determinant();
+  return VP_[i] * F_[i].transpose() / (J * volume_[i]);
+}
+
+Eigen::Matrix3d Solid::cauchy_of(const Eigen::Matrix3d& F) const {
+  Eigen::Matrix3d P;
+  if (!law_.first_piola(F, P)) return Eigen::Matrix3d::Constant(std::nan(""));
+  return P * F.transpose() / F.determinant();
+}
+
+void Solid::set_velocity(const std::vector<Eigen::Vector3d>& v) {
+  v_half_ = v;
+  apply_constraints(v_half_, t_);
+}
+
+void Solid::apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const {
+  const double V = case_.boundary.downstream_velocity_m_s;
+  const double ramp = case_.boundary.ramp_s;
+  const double vz = ramp > 0 ? V * std::min(1.0, t / ramp) : V;
+  for (auto i : fixed_list_) {
+    const auto k = static_cast<std::size_t>(i);
+    if (fixed_[k] == 1) {
+      v[k].setZero();
+    } else {
+      // Pulled end: axial velocity prescribed; held radially and circumferentially when the ends are clamped.
+      if (case_.tube.ends == TubeEnds::clamped) v[k].head<2>().setZero();
+      v[k].z() = vz;
+    }
+  }
+}
+
+void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
+                           std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers) {
+  const std::size_t n = x.size();
+  const auto& off = nbrs_.offset;
+  const auto& idx = nbrs_.index;
+  const auto& dN = shapes_.dN;
+  const auto& N = shapes_.N;
+  const auto& Nt = shapes_.N_t;
+  const auto& dNt = shapes_.dN_t;
+  std::int64_t bad = -1;
+  double energy = 0;
+  {
+    std::optional<PhaseTimers::Scope> s;
+    if (timers) s.emplace(*timers, "kinematics+material");
+#pragma omp parallel for schedule(static) reduction(+ : energy)
+    for (std::size_t i = 0; i < n; ++i) {
+      Eigen::Matrix3d F = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d xh = Eigen::Vector3d::Zero();
+      for (auto k = off[i]; k < off[i + 1]; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        const Eigen::Vector3d& xj = x[static_cast<std::size_t>(idx[uk])];
+        F.noalias() += xj * dN[uk].transpose();
+        xh.noalias() += N[uk] * xj;
+      }
+      F_[i] = F;
+      Eigen::Matrix3d P;
+      if (!law_.first_piola(F, P)) {
+#pragma omp critical
+        bad = static_cast<std::int64_t>(i);
+        P.setZero();
+      }
+      VP_[i] = volume_[i] * P;
+      const Eigen::Vector3d r = x[i] - xh;
+      VcR_[i] = volume_[i] * stab_c_ * r;
+      energy += volume_[i] * (law_.energy_density(F) + 0.5 * stab_c_ * r.squaredNorm());
+    }
+  }
+  strain_energy_ = energy;
+  if (bad >= 0) {
+    const auto i = static_cast<std::size_t>(bad);
+    throw NumericalError(fmt::format("material point {} at X = ({:.4g}, {:.4g}, {:.4g}) m inverted (det F = {:.3g}) at t = {:.6g} s, step {}",
+                                     i, X_[i].x(), X_[i].y(), X_[i].z(), F_[i].determinant(), t, steps_));
+  }
+  {
+    std::optional<PhaseTimers::Scope> s;
+    if (timers) s.emplace(*timers, "forces");
+    // Gather: f_J = Σ_{I ∈ nbr(J)} (V_I P_I ∇N_J(X_I) − V_I c N_J(X_I) r_I) + V_J c r_J.
+#pragma omp parallel for schedule(static)
+    for (std::size_t j = 0; j < n; ++j) {
+      Eigen::Vector3d f = VcR_[j];
+      for (auto k = off[j]; k < off[j + 1]; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        const auto I = static_cast<std::size_t>(idx[uk]);
+        f.noalias() += VP_[I] * dNt[uk];
+        f.noalias() -= Nt[uk] * VcR_[I];
+      }
+      f_int[j] = f;
+    }
+  }
+  {
+    std::optional<PhaseTimers::Scope> s;
+    if (timers) s.emplace(*timers, "load");
+    const std::size_t m = inner_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < m; ++k) {
+      const auto i = static_cast<std::size_t>(inner_[k]);
+      const double p = load_.pressure_Pa(x[i].z(), t);
+      if (p == 0.0) {
+        f_ext[i].setZero();
+        continue;
+      }
+      const Eigen::Matrix3d& F = F_[i];
+      const double J = F.determinant();
+      // Nanson: n da = J F^-T N dA; traction −p n.
+      f_ext[i] = -p * J * (F.inverse().transpose() * inner_normal_[k]) * inner_area_[k];
+    }
+  }
+}
+
+void Solid::check_state() {
+  const std::size_t n = x_.size();
+  std::int64_t bad = -1;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (!v_half_[i].allFinite() || !x_[i].allFinite()) {
+#pragma omp critical
+      bad = static_cast<std::int64_t>(i);
+    }
+  if (bad >= 0 || !std::isfinite(energy_.kinetic_J)) {
+    const auto i = static_cast<std::size_t>(std::max<std::int64_t>(bad, 0));
+    throw NumericalError(fmt::format("non-finite state at particle {} (X = ({:.4g}, {:.4g}, {:.4g}) m) at t = {:.6g} s, step {}; "
+                                     "the last good state is from t = {:.6g} s",
+                                     i, X_[i].x(), X_[i].y(), X_[i].z(), t_, steps_, good_t_));
+  }
+  good_x_ = x_;
+  good_v_ = v_half_;
+  good_t_ = t_;
+  good_steps_ = steps_;
+  good_energy_ = energy_;
+}
+
+void Solid::restore_last_good() {
+  x_ = good_x_;
+  v_half_ = good_v_;
+  t_ = good_t_;
+  steps_ = good_steps_;
+  energy_ = good_energy_;
+  forces_current_ = false;
+  std::vector<Eigen::Vector3d> fi(x_.size()), fe(x_.size(), Eigen::Vector3d::Zero());
+  try {
+    compute_forces(x_, t_, fi, fe, nullptr);  // refresh F and stresses for output
+  } catch (const NumericalError&) {
+  }
+}
+
+void Solid::step(PhaseTimers& timers) {
+  const std::size_t n = x_.size();
+  if (!forces_current_) {
+    compute_forces(x_, t_, f_int_, f_ext_, &timers);
+    forces_current_ = true;
+  }
+  if (steps_ == 0) {
+    double ke0 = 0;
+    for (std::size_t i = 0; i < n; ++i) ke0 += 0.5 * mass_[i] * v_half_[i].squaredNorm();
+    energy_.kinetic_J = ke0;
+    energy_.strain_energy_J = strain_energy_;
+    energy_.initial_J = ke0 + strain_energy_;
+    energy_.scale_J = std::max(ke0, strain_energy_);
+  }
+  const double dt = dt_;
+  const double c = case_.time.damping_1_s;
+  double dw_int = 0, dw_ext = 0, dw_damp = 0, dw_react = 0;
+  {
+    auto s = timers.scope("update");
+    // The initial velocity is v_0 at t = 0, so the first kick is a half step: v_1/2 = v_0 + dt/2 a_0.
+    const double kick = steps_ == 0 ? 0.5 * dt : dt;
+    const double a1 = 1 - 0.5 * c * kick, a2 = 1.0 / (1 + 0.5 * c * kick);
+    const double V = case_.boundary.downstream_velocity_m_s, ramp = case_.boundary.ramp_s;
+    const double t_mid = t_ + 0.5 * dt;
+    const double vz = ramp > 0 ? V * std::min(1.0, t_mid / ramp) : V;
+    const bool clamped = case_.tube.ends == TubeEnds::clamped;
+#pragma omp parallel for schedule(static) reduction(+ : dw_int, dw_ext, dw_damp, dw_react)
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d v_old = v_half_[i];
+      Eigen::Vector3d v_new = a2 * (a1 * v_old + kick * (f_ext_[i] - f_int_[i]) / mass_[i]);
+      if (fixed_[i] == 1) {
+        v_new.setZero();
+      } else if (fixed_[i] == 2) {
+        if (clamped) v_new.head<2>().setZero();
+        v_new.z() = vz;
+      }
+      v_half_[i] = v_new;
+      const Eigen::Vector3d v_mid = 0.5 * (v_old + v_new);
+      // First half of the trapezoidal work over [t_n, t_n+1]: forces at t_n times du = dt v_{n+1/2}.
+      const Eigen::Vector3d du = dt * v_new;
+      dw_int += 0.5 * du.dot(f_int_[i]);
+      dw_ext += 0.5 * du.dot(f_ext_[i]);
+      dw_damp += du.dot(c * mass_[i] * v_mid);
+      if (fixed_[i]) {
+        // Reaction that enforced the constraint: m Δv/dt = f_ext − f_int − c m v_mid + R.
+        const Eigen::Vector3d R = mass_[i] * (v_new - v_old) / kick - f_ext_[i] + f_int_[i] + c * mass_[i] * v_mid;
+        dw_react += du.dot(R);
+      }
+      x_[i] += du;
+    }
+  }
+  t_ += dt;
+  ++steps_;
+  compute_forces(x_, t_, f_int_, f_ext_, &timers);
+  double ke = 0;
+  {
+    auto s = timers.scope("update");
+#pragma omp parallel for schedule(static) reduction(+ : dw_int, dw_ext, ke)
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d du = dt * v_half_[i];
+      dw_int += 0.5 * du.dot(f_int_[i]);
+      dw_ext += 0.5 * du.dot(f_ext_[i]);
+      const Eigen::Vector3d v_n = fixed_[i] ? v_half_[i] : Eigen::Vector3d(v_half_[i] + 0.5 * dt * (f_ext_[i] - f_int_[i]) / mass_[i]);
+      ke += 0.5 * mass_[i] * v_n.squaredNorm();
+    }
+  }
+  energy_.kinetic_J = ke;
+  energy_.strain_energy_J = strain_energy_;
+  energy_.internal_work_J += dw_int;
+  energy_.external_work_J += dw_ext + dw_react;  // a prescribed end does work on the tube like an external load
+  energy_.damping_work_J += dw_damp;
+  energy_.scale_J = std::max({energy_.scale_J, energy_.kinetic_J, energy_.strain_energy_J, std::abs(energy_.external_work_J)});
+  if (steps_ % 50 == 0) check_state();
+}
+
+double Solid::critical_time_step(int max_iterations) {
+  const std::size_t n = x_.size();
+  std::vector<Eigen::Vector3d> v(n), x(n), f0(n), f1(n), fe(n, Eigen::Vector3d::Zero());
+  std::mt19937_64 rng(12345);
+  std::normal_distribution<double> g;
+  for (std::size_t i = 0; i < n; ++i) v[i] = fixed_[i] ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g(rng), g(rng), g(rng));
+  compute_forces(x_, t_, f0, fe, nullptr);
+  const double scale = 1e-9;  // metres of perturbation: linear response, far above round-off
+  double lambda = 0, lambda_prev = 0;
+  for (int it = 0; it < max_iterations; ++it) {
+    double vmax = 0;
+    for (const auto& vi : v) vmax = std::max(vmax, vi.cwiseAbs().maxCoeff());
+    for (std::size_t i = 0; i < n; ++i) x[i] = x_[i] + (scale / vmax) * v[i];
+    compute_forces(x, t_, f1, fe, nullptr);
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (fixed_[i]) continue;
+      const Eigen::Vector3d Kv = (f1[i] - f0[i]) * (vmax / scale);
+      num += v[i].dot(Kv);
+      den += mass_[i] * v[i].squaredNorm();
+      v[i] = Kv / mass_[i];  // next iterate: M⁻¹ K v
+    }
+    // M⁻¹K v grows by ω²_max (~1e16 1/s²) per iteration: normalise to keep it finite.
+    double vnew_max = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (fixed_[i]) v[i].setZero();
+      vnew_max = std::max(vnew_max, v[i].cwiseAbs().maxCoeff());
+    }
+    for (auto& vi : v) vi /= vnew_max;
+    lambda = num / den;  // Rayleigh quotient vᵀKv / vᵀMv, a lower bound converging to ω²_max
+    if (it > 20 && std::abs(lambda - lambda_prev) < 1e-5 * lambda) break;
+    lambda_prev = lambda;
+  }
+  // Restore the stresses of the current state.
+  compute_forces(x_, t_, f_int_, f_ext_, nullptr);
+  forces_current_ = true;
+  return 2.0 / std::sqrt(lambda);
+}
+
+}  // namespace detfrac::solid

@@ -1,0 +1,109 @@
+// solid.hpp — the total-Lagrangian meshfree solid (seed §2; methods.md §2.2–2.6):
+//   F_I = Σ_J x_J ⊗ ∇_X N_J(X_I)                       (stored reference gradients, nodal integration)
+//   f^int_J = Σ_I V_I P(F_I) ∇_X N_J(X_I) + f^stab_J       (gathered through the transpose map, no atomics)
+//   f^stab = ∂Π/∂x,  Π = ½ c Σ_I V_I |r_I|²,  r_I = x_I − Σ_K N_K(X_I) x_K,  c = G E/Δs²
+//   f^ext_I = −p(z_I, t) J_I F_I⁻ᵀ N_I A_I                 (follower pressure on the inner surface, Nanson)
+//   central differences with lumped mass m_I = ρ0 V_I and mass-proportional damping.
+// The residual penalty vanishes for every field the MLS basis reproduces (rigid motions, homogeneous and
+// quadratic deformations) and is objective; it lifts the near-zero-energy odd–even modes of nodal
+// integration (efg_notes.md). docs/theory.md gives the reasons for this choice.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "detfrac/core/case.hpp"
+#include "detfrac/core/timer.hpp"
+#include "detfrac/geometry/tube.hpp"
+#include "detfrac/load/wall_pressure.hpp"
+#include "detfrac/material/elastic.hpp"
+#include "detfrac/meshfree/mls.hpp"
+#include "detfrac/meshfree/neighbours.hpp"
+
+namespace detfrac::solid {
+
+struct Energies {
+  // At the integer time t_n: kinetic energy from v_n = v_{n−1/2} + dt/2 a_n; stored energy
+  // U = Σ V ψ(F) + Π_stab; work of the internal, external, damping forces by the trapezoidal rule.
+  double kinetic_J = 0, strain_energy_J = 0, internal_work_J = 0, external_work_J = 0, damping_work_J = 0;
+  double initial_J = 0;  // KE + U at t = 0
+  double scale_J = 0;    // running maximum of max(KE, U, |W_ext|)
+  // |KE + U + W_damp − W_ext − E_0| / scale (Belytschko, Liu & Moran, Nonlinear FE, §6.2.3): the energy
+  // balance of the discrete system, relative to the largest energy reached so far. For a hyperelastic
+  // solid this measures the consistency of forces and energy and the time-integration error.
+  double balance_error() const;
+  double imbalance_J() const { return kinetic_J + strain_energy_J + damping_work_J - external_work_J - initial_J; }
+};
+
+class Solid {
+ public:
+  Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree::NeighbourList& nbrs,
+        const meshfree::ShapeTable& shapes, const load::WallPressure& load);
+
+  // Largest ω² of M⁻¹K at the current state by power iteration (matrix-free, finite-differenced internal
+  // force), over the free degrees of freedom. Returns the critical step 2/ω_max.
+  double critical_time_step(int max_iterations = 300);
+  void set_time_step(double dt_s) { dt_ = dt_s; }
+
+  // One central-difference step t -> t + dt. Throws NumericalError on a blow-up (state left at the
+  // last good step, see last_good()).
+  void step(PhaseTimers& timers);
+
+  double time_s() const { return t_; }
+  double time_step_s() const { return dt_; }
+  std::int64_t steps() const { return steps_; }
+  const Energies& energies() const { return energy_; }
+  std::size_t size() const { return x_.size(); }
+
+  const std::vector<Eigen::Vector3d>& position() const { return x_; }
+  const std::vector<Eigen::Vector3d>& reference() const { return X_; }
+  const std::vector<Eigen::Vector3d>& velocity() const { return v_half_; }  // at t − dt/2
+  const std::vector<Eigen::Matrix3d>& deformation_gradient() const { return F_; }
+  // Cauchy stress σ = P Fᵀ / J at each particle.
+  Eigen::Matrix3d cauchy_stress(std::size_t i) const;
+  double mass_kg() const;
+  // Cauchy stress of the material law at a deformation gradient (probes interpolate F, then ask the law).
+  Eigen::Matrix3d cauchy_of(const Eigen::Matrix3d& F) const;
+
+  void set_velocity(const std::vector<Eigen::Vector3d>& v);
+  // Rolls the state back to the last good step (after a NumericalError).
+  void restore_last_good();
+
+ private:
+  void compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
+                      std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers);
+  void apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const;
+  void check_state() ;
+
+  const Case& case_;
+  const meshfree::NeighbourList& nbrs_;
+  const meshfree::ShapeTable& shapes_;
+  const load::WallPressure& load_;
+  material::NeoHookean law_;
+  double stab_c_ = 0;  // Pa/m²
+
+  std::vector<Eigen::Vector3d> X_, x_, v_half_, f_int_, f_ext_;
+  std::vector<double> mass_, volume_;
+  std::vector<Eigen::Matrix3d> F_, VP_;  // F and V·P at each particle
+  std::vector<Eigen::Vector3d> VcR_;     // V c r at each particle (stabilisation)
+  double strain_energy_ = 0;             // of the last compute_forces
+  std::vector<std::int32_t> inner_;
+  std::vector<double> inner_area_;
+  std::vector<Eigen::Vector3d> inner_normal_;
+  std::vector<std::uint8_t> fixed_;      // 1: held, 2: prescribed axial velocity
+  std::vector<std::int32_t> fixed_list_;
+  bool forces_current_ = false;
+
+  double t_ = 0, dt_ = 0;
+  std::int64_t steps_ = 0;
+  Energies energy_;
+
+  // Last good state, kept for a blow-up.
+  std::vector<Eigen::Vector3d> good_x_, good_v_;
+  double good_t_ = 0;
+  std::int64_t good_steps_ = 0;
+  Energies good_energy_;
+};
+
+}  // namespace detfrac::solid
