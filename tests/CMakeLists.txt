@@ -3,7 +3,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(detfrac_unit_tests
-  unit/test_units.cpp unit/test_deck.cpp unit/test_geometry.cpp unit/test_neighbours.cpp unit/test_io.cpp)
+  unit/test_units.cpp unit/test_deck.cpp unit/test_geometry.cpp unit/test_neighbours.cpp unit/test_io.cpp
+  unit/test_mls.cpp unit/test_load.cpp)
 target_link_libraries(detfrac_unit_tests PRIVATE detfrac_lib GTest::gtest_main detfrac_warnings)
 target_compile_definitions(detfrac_unit_tests PRIVATE DETFRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(detfrac_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -21,3 +22,8 @@ set_tests_properties(deck_doc_in_sync PROPERTIES LABELS unit)
 add_test(NAME vtu_independent_reader
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_vtu_reader.py $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
 set_tests_properties(vtu_independent_reader PROPERTIES LABELS unit)
+
+add_executable(detfrac_verification_tests verification/test_tube_mechanics.cpp verification/test_patch.cpp
+  verification/test_tang.cpp)
+target_link_libraries(detfrac_verification_tests PRIVATE detfrac_lib GTest::gtest_main detfrac_warnings)
+gtest_discover_tests(detfrac_verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)

@@ -1,8 +1,11 @@
 #!/usr/bin/python3
 """Pictures of a detfrac run, made from its output files (DESIGN.md "report"). Needs Debian's
 python3-matplotlib and python3-numpy; run as  /usr/bin/python3 scripts/plots/report.py OUT_DIR.
-Writes OUT_DIR/lattice_notch.png: the particles around the notch, unrolled (arc length against z)
-and in the cross-section through the notch centre, coloured by layer."""
+Writes into OUT_DIR:
+  lattice_notch.png   the particles around the notch, unrolled and in the cross-section, by layer;
+  probes.png          every probe against time (strains, displacements, pressure on separate axes);
+  energy.png          kinetic, stored and external work, and the energy balance error;
+  unrolled_stress.png effective stress on the outer layer, unrolled (z against arc length), at four times."""
 import json
 import math
 import sys
@@ -26,8 +29,9 @@ def deck_value(resolved, section, key):
         if s.startswith("["):
             cur = s.strip("[]")
         elif cur == section and s.startswith(key + " ="):
-            if "# " in s and not s.split("# ")[1].startswith("default"):
-                return float(s.split("# ")[1].split()[0])
+            comment = s.split("# ", 1)[1] if "# " in s else ""
+            if comment and not comment.startswith("default"):
+                return float(comment.split()[0])  # resolved.toml gives every quantity in SI here
             v = s.split("=", 1)[1].split("#")[0].strip().strip('"')
             try:
                 return float(v)
@@ -89,9 +93,111 @@ def lattice_picture(out):
     return out / "lattice_notch.png"
 
 
+def read_csv(path):
+    lines = Path(path).read_text().strip().splitlines()
+    head = lines[0].split(",")
+    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]]) if len(lines) > 1 else np.zeros((0, len(head)))
+    return head, data.reshape(-1, len(head))
+
+
+def probes_picture(out):
+    head, d = read_csv(out / "probes.csv")
+    if d.shape[0] < 2 or len(head) < 2:
+        return None
+    summary = json.loads((out / "summary.json").read_text())
+    kinds = {name: info["quantity"] for name, info in summary.get("solid", {}).get("probes", {}).items()}
+    groups = {"strain": [], "displacement": [], "pressure": [], "other": []}
+    for j, name in enumerate(head[1:], start=1):
+        q = kinds.get(name, "")
+        key = "strain" if "strain" in q else "displacement" if "displacement" in q else "pressure" if q == "pressure" else "other"
+        groups[key].append(j)
+    used = [k for k, v in groups.items() if v]
+    fig, axes = plt.subplots(len(used), 1, figsize=(10, 3.2 * len(used)), sharex=True, squeeze=False)
+    units = {"strain": ("hoop/axial strain (-)", 1.0), "displacement": ("radial displacement (um)", 1e6),
+             "pressure": ("pressure (MPa)", 1e-6), "other": ("value", 1.0)}
+    for ax, key in zip(axes[:, 0], used):
+        for j in groups[key]:
+            ax.plot(1e6 * d[:, 0], units[key][1] * d[:, j], label=head[j])
+        ax.set_ylabel(units[key][0])
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("time (us)")
+    fig.suptitle(f"{summary['case']}: probes")
+    fig.tight_layout()
+    fig.savefig(out / "probes.png", dpi=110)
+    plt.close(fig)
+    return out / "probes.png"
+
+
+def energy_picture(out):
+    head, d = read_csv(out / "history.csv")
+    if d.shape[0] < 2:
+        return None
+    col = {h: j for j, h in enumerate(head)}
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    for name in ("kinetic_J", "strain_energy_J", "external_work_J", "damping_work_J"):
+        if name in col:
+            a1.plot(1e6 * d[:, 0], d[:, col[name]], label=name)
+    a1.set_ylabel("energy (J)")
+    a1.legend(fontsize=8)
+    a1.grid(alpha=0.3)
+    a2.semilogy(1e6 * d[:, 0], np.maximum(d[:, col["energy_error"]], 1e-16))
+    a2.set_ylabel("balance error / largest energy so far")
+    a2.set_xlabel("time (us)")
+    a2.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "energy.png", dpi=110)
+    plt.close(fig)
+    return out / "energy.png"
+
+
+def unrolled_stress_picture(out):
+    series = read_pvd(out / "particles.pvd")
+    if len(series) < 2:
+        return None
+    picks = [series[int(round(k * (len(series) - 1) / 3))] for k in range(4)]
+    resolved = (out / "resolved.toml").read_text()
+    ri = deck_value(resolved, "tube", "inner_radius")
+    h = deck_value(resolved, "tube", "wall_thickness")
+    th0 = deck_value(resolved, "notch", "theta") or 0.0
+    rm = ri + 0.5 * h
+    fig, axes = plt.subplots(1, 4, figsize=(14, 6), sharey=True)
+    vmax = None
+    snaps = [read_vtu(f) for _, f in picks]
+    for snap in snaps:
+        if "effective_stress" not in snap["fields"] and "stress" in snap["fields"]:
+            sx, sy, sz, txy, tyz, txz = snap["fields"]["stress"].T  # von Mises from the symmetric tensor
+            vm = np.sqrt(0.5 * ((sx - sy) ** 2 + (sy - sz) ** 2 + (sz - sx) ** 2) + 3 * (txy**2 + tyz**2 + txz**2))
+            snap["fields"]["effective_stress"] = vm[:, None]
+    if not any("effective_stress" in sn["fields"] for sn in snaps):
+        return None
+    for snap in snaps:
+        if "effective_stress" in snap["fields"]:
+            m = float(np.percentile(snap["fields"]["effective_stress"][:, 0], 99.9))
+            vmax = m if vmax is None else max(vmax, m)
+    for ax, (t, _), snap in zip(axes, picks, snaps):
+        if "effective_stress" not in snap["fields"]:
+            ax.set_title("no effective_stress field")
+            continue
+        x, y, z = snap["points"].T
+        r = np.hypot(x, y)
+        outer = r > ri + (2.0 / 3.0) * h
+        th = np.angle(np.exp(1j * (np.arctan2(y, x) - th0)))
+        sc = ax.scatter(1e3 * rm * th[outer], 1e3 * z[outer], c=1e-6 * snap["fields"]["effective_stress"][outer, 0], s=2,
+                        cmap="inferno", vmin=0, vmax=1e-6 * (vmax or 1))
+        ax.set_title(f"t = {1e6 * t:.0f} us")
+        ax.set_xlabel("arc length from notch line (mm)")
+    axes[0].set_ylabel("z (mm)")
+    fig.colorbar(sc, ax=axes, label="effective stress, outer layer (MPa)", shrink=0.8)
+    fig.savefig(out / "unrolled_stress.png", dpi=100)
+    plt.close(fig)
+    return out / "unrolled_stress.png"
+
+
 def main():
     out = Path(sys.argv[1])
-    made = [lattice_picture(out)]
+    made = [lattice_picture(out), probes_picture(out), energy_picture(out), unrolled_stress_picture(out)]
+    made = [m for m in made if m is not None]
     for m in made:
         print(f"picture: {m}")
 

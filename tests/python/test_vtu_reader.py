@@ -46,7 +46,8 @@ def main():
     ro = ri + h
     exact = math.pi * (ro**2 - ri**2) * L - w / (2 * ro) * (ro**2 - (ro - d) ** 2) * Ln
     vol = v["fields"]["volume"].sum()
-    assert abs(vol / exact - 1) < 1e-9, (vol, exact)
+    # volumes are stored as Float32 (7 digits): the sum is exact to float precision
+    assert abs(vol / exact - 1) < 1e-6, (vol, exact)
     layers = np.unique(v["fields"]["layer"])
     assert list(layers) == [0, 1, 2], layers
     print(f"VTU read back independently: {n} points, fields {sorted(v['fields'])}, volume error {abs(vol / exact - 1):.2e}")

@@ -618,6 +618,7 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
   c.source = source;
   std::map<std::string, Origin> where;
   std::map<std::string, std::string> literal;  // resolved value literals, by path
+  std::map<std::string, double> si_value;      // quantities in SI, for the comments of resolved.toml
 
   auto origin = [&](const toml::node& n, const std::string& path) {
     return v.is_override(path) ? Origin{source + " (--set)"} : v.origin_of(n, path);
@@ -666,7 +667,10 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
       val = v.convert(k, *d.get("v"), k.path, Origin{"built-in default"});
       literal[k.path] = k.default_literal;
     }
-    if (val) k.apply(c, *val);
+    if (val) {
+      k.apply(c, *val);
+      if (k.kind == Kind::quantity) si_value[k.path] = std::get<double>(*val);
+    }
   }
 
   // [[probe]]
@@ -734,14 +738,12 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
       current = sec;
     }
     out << k.path.substr(sec.size() + 1) << " = " << literal.at(k.path);
-    if (k.kind == Kind::quantity) {
-      const toml::node* n = root.at_path(k.path).node();
-      if (n && n->is_string()) {
-        auto q = units::parse_quantity(*n->value<std::string>());
-        out << "  # " << format_number(q.value_si) << " " << units::si_unit(k.dim);
-      }
-    }
-    if (where.count(k.path) == 0) out << "  # default";
+    // Every quantity carries its SI value as a comment (scripts read it: scripts/plots/report.py).
+    const bool is_default = where.count(k.path) == 0;
+    if (k.kind == Kind::quantity)
+      out << "  # " << format_number(si_value.at(k.path)) << " " << units::si_unit(k.dim) << (is_default ? ", default" : "");
+    else if (is_default)
+      out << "  # default";
     out << "\n";
   }
   for (std::size_t i = 0; i < c.probes.size(); ++i) {

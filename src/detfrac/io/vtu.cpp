@@ -41,9 +41,11 @@ void write_vtu(const std::filesystem::path& path, std::span<const double> points
     if (f.data.size() != n * static_cast<std::size_t>(f.components))
       throw std::invalid_argument(fmt::format("write_vtu: field {} has {} values for {} points x {} components", f.name,
                                               f.data.size(), n, f.components));
-    point_data.push_back(make_block("Float64", f.name, f.components, f.data.data(), f.data.size()));
+    const std::vector<float> single(f.data.begin(), f.data.end());
+    point_data.push_back(make_block("Float32", f.name, f.components, single.data(), single.size()));
   }
-  Block pts = make_block("Float64", "Points", 3, points_xyz.data(), points_xyz.size());
+  const std::vector<float> pts_single(points_xyz.begin(), points_xyz.end());
+  Block pts = make_block("Float32", "Points", 3, pts_single.data(), pts_single.size());
   std::vector<std::int64_t> conn(n), offs(n);
   std::vector<std::uint8_t> types(n, 1);  // VTK_VERTEX
   for (std::size_t i = 0; i < n; ++i) {

@@ -1,6 +1,8 @@
 // vtu.hpp — our own small writer of VTK XML UnstructuredGrid files (binary, appended raw data,
 // UInt64 headers) and of the .pvd time-series index ParaView 5.11 opens. Libvtk would add 770 MB of
 // dependencies for this. Points become VTK_VERTEX cells so every ParaView representation shows them.
+// Points and fields are stored as Float32: 7 significant digits resolve 2 nm on a 20 mm tube, and the
+// snapshots of a 155k-particle run stay near 10 MB each.
 // Format: "VTK File Formats", VTK User's Guide (Kitware), XML section.
 #pragma once
 #include <filesystem>

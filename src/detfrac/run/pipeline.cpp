@@ -126,6 +126,18 @@ void print_derived(const Case& c, const Setup& s, std::ostream& os) {
   fmt::print(os, "wave speed             dilatational c_d = {:.1f} m/s; layer transit dr/c_d = {:.3g} ns\n", cd,
              1e9 * lat.dr_m / cd);
   fmt::print(os, "mass                   {:.6g} kg\n", vsum * c.material.density_kg_m3);
+  const auto load = load::make_wall_pressure(c);
+  fmt::print(os, "load                   {}\n", load->describe());
+  if (c.load.source == LoadSource::cj_tz) {
+    const load::CjTaylor cj{c.load.cj_speed_m_s, c.load.cj_pressure_Pa, c.load.gamma, c.load.initial_pressure_Pa};
+    fmt::print(os, "CJ state               u_CJ = {:.1f} m/s, c_CJ = {:.1f} m/s; plateau p3 = {:.4g} MPa, c3 = {:.1f} m/s\n",
+               cj.u_cj_m_s(), cj.c_cj_m_s(), 1e-6 * cj.p3_Pa(), cj.c3_m_s());
+  }
+  solid::Solid sol(c, s.tube, s.neighbours, s.shapes, *load);
+  const double dt_crit = sol.critical_time_step();
+  const double dt = c.time.safety * dt_crit;
+  fmt::print(os, "stable time step       {:.4g} ns (power iteration on M^-1 K) = {:.3f} dr/c_d; dt = {:.4g} ns, {} steps to {:.4g} s\n",
+             1e9 * dt_crit, dt_crit * cd / lat.dr_m, 1e9 * dt, static_cast<long long>(std::ceil(c.time.end_s / dt)), c.time.end_s);
 }
 
 namespace {

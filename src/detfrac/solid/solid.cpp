@@ -78,6 +78,21 @@ Eigen::Matrix3d Solid::cauchy_of(const Eigen::Matrix3d& F) const {
   return P * F.transpose() / F.determinant();
 }
 
+void Solid::hold(const std::vector<std::int32_t>& particles) {
+  for (auto i : particles) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!fixed_[k]) fixed_list_.push_back(i);
+    fixed_[k] = 1;
+    v_half_[k].setZero();
+  }
+}
+
+void Solid::set_positions(const std::vector<Eigen::Vector3d>& x) {
+  x_ = x;
+  compute_forces(x_, t_, f_int_, f_ext_, nullptr);
+  forces_current_ = true;
+}
+
 void Solid::set_velocity(const std::vector<Eigen::Vector3d>& v) {
   v_half_ = v;
   apply_constraints(v_half_, t_);

@@ -67,6 +67,10 @@ class Solid {
   Eigen::Matrix3d cauchy_of(const Eigen::Matrix3d& F) const;
 
   void set_velocity(const std::vector<Eigen::Vector3d>& v);
+  // Holds these particles where they are (velocity zero), in addition to the deck's end conditions.
+  void hold(const std::vector<std::int32_t>& particles);
+  // Starts from a deformed configuration (patch tests, restarts); recomputes F and the stresses.
+  void set_positions(const std::vector<Eigen::Vector3d>& x);
   // Rolls the state back to the last good step (after a NumericalError).
   void restore_last_good();
 

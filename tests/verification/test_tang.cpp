@@ -1,0 +1,81 @@
+// test_tang.cpp — the EFG tube under a moving pressure step against an independent solution of the
+// Tang (1965) axisymmetric shell model with transverse shear and rotary inertia (reference_data.md §4):
+//   ρh w_tt = κGh (w_xx + ψ_x) − (Eh/R²) w + p(x, t),   (ρh³/12) ψ_tt = D ψ_xx − κGh (ψ + w_x),
+//   κ = π²/12, D = Eh³/(12(1 − ν²)), hoop strain w/R, clamped ends w = ψ = 0,
+// integrated here by explicit central differences (dx = 0.1 mm; reference_data.md gives Φ = 2.01 at
+// 2374 m/s with this scheme). Speeds on both sides of the flexural critical speed (≈ 820 m/s) are
+// checked, since the amplification depends strongly on speed there.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sim.hpp"
+
+using namespace detfrac;
+
+namespace {
+
+constexpr double kE = 69e9, kNu = 0.33, kRho = 2719.0, kH = 0.89e-3, kR = 19.75e-3 + 0.445e-3;
+
+// Peak hoop strain at x_gauge for a step p moving at U on a clamped tube of length L, up to t_end.
+double tang_peak(double L, double U, double p, double x_gauge, double t_end) {
+  const double G = kE / (2 * (1 + kNu)), kappa = std::numbers::pi * std::numbers::pi / 12;
+  const double D = kE * kH * kH * kH / (12 * (1 - kNu * kNu)), K = kE * kH / (kR * kR);
+  const double dx = 1e-4;
+  const int n = static_cast<int>(std::lround(L / dx));
+  const double dt = 0.5 * dx / std::sqrt(kE / (kRho * (1 - kNu * kNu)));
+  std::vector<double> w(n + 1, 0), wv(n + 1, 0), s(n + 1, 0), sv(n + 1, 0);
+  const auto ig = static_cast<std::size_t>(std::lround(x_gauge / dx));
+  double peak = 0;
+  for (double t = 0; t < t_end; t += dt) {
+    for (int i = 1; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const double wxx = (w[k + 1] - 2 * w[k] + w[k - 1]) / (dx * dx), wx = (w[k + 1] - w[k - 1]) / (2 * dx);
+      const double sxx = (s[k + 1] - 2 * s[k] + s[k - 1]) / (dx * dx), sx = (s[k + 1] - s[k - 1]) / (2 * dx);
+      const double load = i * dx <= U * t ? p : 0.0;
+      wv[k] += dt * (kappa * G * kH * (wxx + sx) - K * w[k] + load) / (kRho * kH);
+      sv[k] += dt * (D * sxx - kappa * G * kH * (s[k] + wx)) / (kRho * kH * kH * kH / 12);
+    }
+    for (int i = 1; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      w[k] += dt * wv[k];
+      s[k] += dt * sv[k];
+    }
+    peak = std::max(peak, w[ig] / kR);
+  }
+  return peak;
+}
+
+double efg_peak(double L, double U, double p, double x_gauge, double t_end) {
+  test::Sim sim({"tube.length=" + std::to_string(L), "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
+                 "load.source=\"step\"", "load.pressure=" + std::to_string(p), "load.speed=" + std::to_string(U),
+                 "time.end=" + std::to_string(t_end),
+                 "probe=[{name=\"a\", z=" + std::to_string(x_gauge) + ", theta=\"45 deg\"}, {name=\"b\", z=" + std::to_string(x_gauge) +
+                     ", theta=\"225 deg\"}]"});
+  double peak = 0;
+  sim.run([&](double, const std::vector<double>& v) { peak = std::max(peak, 0.5 * (v[0] + v[1])); });
+  return peak;
+}
+
+}  // namespace
+
+TEST(Tang, ReferenceSchemeGivesPublishedAmplification) {
+  // Long tube, gauge far from both ends: Φ = 2.01 (reference_data.md §4).
+  const double p = 3.378e6, eps_s = p * kR / (kE * kH);
+  EXPECT_NEAR(tang_peak(0.6, 2374, p, 0.3, 0.3 / 2374 + 40e-6) / eps_s, 2.01, 0.03);
+}
+
+TEST(Tang, EfgFollowsTangAtSuperAndSubcriticalSpeeds) {
+  const double p = 3.378e6;
+  struct Case {
+    double L, U, x, t_end;
+  };
+  for (const Case c : {Case{0.25, 2374, 0.1, 100e-6}, Case{0.2, 1200, 0.1, 0.1 / 1200 + 40e-6}, Case{0.15, 600, 0.075, 0.075 / 600 + 40e-6}}) {
+    SCOPED_TRACE("U = " + std::to_string(c.U) + " m/s");
+    const double tang = tang_peak(c.L, c.U, p, c.x, c.t_end);
+    const double efg = efg_peak(c.L, c.U, p, c.x, c.t_end);
+    EXPECT_NEAR(efg / tang, 1.0, 0.08) << "EFG " << efg << " Tang " << tang;
+    RecordProperty("efg_over_tang_U" + std::to_string(static_cast<int>(c.U)), std::to_string(efg / tang));
+  }
+}

@@ -1,0 +1,136 @@
+// test_tube_mechanics.cpp — the elastic EFG tube against closed forms computed here:
+//  * Lamé thick cylinder, open ends (σ_z = 0): σ_r,θ = A ∓ B/r², A = p r_i²/(r_o² − r_i²), B = A r_o²;
+//    ε_θ = (σ_θ − ν σ_r)/E at mid-wall;
+//  * breathing of a short free tube: the ring frequency √(E/ρ)/(2π R̄) (plane stress, σ_z ≈ 0 since the
+//    first axial mode is far above);
+//  * energy conservation of free vibration and boundedness of a random velocity field over 20,000 steps;
+//  * a pressure step moving at 2374 m/s: peak hoop strain ≈ 2.0 pR/(Eh) and a trailing ring at ≈ 39.8 kHz
+//    (reference_data.md §4, Tang 1965 shell model: Φ = 2.01, 39.76 kHz).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "sim.hpp"
+
+using namespace detfrac;
+using detfrac::test::Sim;
+
+namespace {
+constexpr double kE = 69e9, kNu = 0.33, kRho = 2719.0, kRi = 19.75e-3, kH = 0.89e-3;
+const double kRm = kRi + 0.5 * kH, kRo = kRi + kH;
+
+double lame_hoop_strain(double p, double r) {
+  const double A = p * kRi * kRi / (kRo * kRo - kRi * kRi), B = A * kRo * kRo;
+  return ((A + B / (r * r)) - kNu * (A - B / (r * r))) / kE;
+}
+}  // namespace
+
+TEST(Static, LameHoopStrainOpenEnds) {
+  Sim sim({"tube.length=\"30 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
+           "load.source=\"static\"", "load.pressure=\"3.378 MPa\"", "load.ramp=\"40 us\"", "time.end=\"150 us\"",
+           "time.damping=\"3e5 1/s\"",
+           R"(probe=[{name="hoop", z="15 mm", theta="10 deg"}, {name="ur", z="15 mm", theta="100 deg", quantity="radial_displacement"}])"});
+  std::vector<double> last;
+  sim.run([&](double, const std::vector<double>& v) { last = v; });
+  const double eps = lame_hoop_strain(3.378e6, kRm);
+  EXPECT_NEAR(last[0] / eps, 1.0, 0.01) << "hoop strain " << last[0] << " vs Lamé " << eps;
+  EXPECT_NEAR(last[1] / (kRm * eps), 1.0, 0.01) << "u_r " << last[1] << " vs Lamé " << kRm * eps;
+  EXPECT_LT(sim.solid->energies().kinetic_J, 1e-6 * sim.solid->energies().strain_energy_J) << "not at rest";
+  RecordProperty("hoop_strain_rel_error", std::to_string(last[0] / eps - 1));
+}
+
+TEST(Dynamic, BreathingFrequencyFreeShortTube) {
+  Sim sim({"tube.length=\"15 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"1 mm\"",
+           "initial.radial_velocity=\"1 m/s\"", "time.end=\"200 us\"",
+           R"(probe=[{name="ur", z="7.5 mm", theta="30 deg", quantity="radial_displacement"}])"});
+  std::vector<double> t, u;
+  sim.run([&](double ts, const std::vector<double>& v) {
+    t.push_back(ts);
+    u.push_back(v[0]);
+  });
+  double mean = 0;
+  for (double x : u) mean += x;
+  mean /= static_cast<double>(u.size());
+  const double f = test::crossing_frequency(t, u, 0.0, mean);
+  const double f_ring = std::sqrt(kE / kRho) / (2 * std::numbers::pi * kRm);
+  EXPECT_NEAR(f / f_ring, 1.0, 0.02) << "f = " << f << " Hz, ring " << f_ring << " Hz";
+  RecordProperty("breathing_rel_error", std::to_string(f / f_ring - 1));
+}
+
+TEST(Dynamic, FreeVibrationConservesEnergyOver20000Steps) {
+  Sim sim({"tube.length=\"12 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
+           "initial.radial_velocity=\"2 m/s\"", "time.end=\"1 s\"", "probe=[]"});
+  double worst = 0;
+  for (int k = 0; k < 20000; ++k) {
+    sim.solid->step(sim.timers);
+    if (k > 100) worst = std::max(worst, sim.solid->energies().balance_error());
+  }
+  EXPECT_LT(worst, 0.005) << "energy balance error";
+  RecordProperty("energy_error_max", std::to_string(worst));
+}
+
+TEST(Dynamic, RandomVelocityStaysBoundedOver20000Steps) {
+  Sim sim({"tube.length=\"12 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
+           "time.end=\"1 s\"", "probe=[]"});
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 0.1);
+  std::vector<Eigen::Vector3d> v(sim.solid->size());
+  for (auto& vi : v) vi = Eigen::Vector3d(g(rng), g(rng), g(rng));
+  sim.solid->set_velocity(v);
+  // Leapfrog's measured energy oscillates for modes near the stability limit, so compare envelopes: the
+  // largest energy of the first and of the last 2,000 steps. An unstable mode grows exponentially (the
+  // non-variational hourglass penalty of efg_notes.md grew 250-fold over 20,000 steps).
+  double early = 0, late = 0, umax = 0;
+  for (int k = 0; k < 20000; ++k) {
+    sim.solid->step(sim.timers);
+    const auto& e = sim.solid->energies();
+    const double total = e.kinetic_J + e.strain_energy_J;
+    if (k < 2000) early = std::max(early, total);
+    if (k >= 18000) late = std::max(late, total);
+    if (k % 1000 == 999)
+      for (std::size_t i = 0; i < sim.solid->size(); ++i)
+        umax = std::max(umax, (sim.solid->position()[i] - sim.solid->reference()[i]).norm());
+  }
+  EXPECT_LT(late / early, 1.02) << "energy envelope grew: a mode is unstable";
+  RecordProperty("energy_envelope_ratio", std::to_string(late / early));
+  // A 0.1 m/s field in a tube ringing at tens of kHz moves by micrometres, never by a wall thickness.
+  EXPECT_LT(umax, 1e-5);
+}
+
+TEST(Dynamic, MovingStepLoadAmplificationAndRing) {
+  // Clamped 0.25 m tube; gauge 0.1 m from the loaded end, past the start-up transient of the clamped end.
+  Sim sim({"tube.length=\"0.25 m\"", "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
+           "load.source=\"step\"", "load.pressure=\"3.378 MPa\"", "load.speed=\"2374 m/s\"", "time.end=\"100 us\"",
+           R"(probe=[{name="h1", z="0.1 m", theta="45 deg"}, {name="h2", z="0.12 m", theta="200 deg"}])"});
+  std::vector<double> t, h1, h2;
+  sim.run([&](double ts, const std::vector<double>& v) {
+    t.push_back(ts);
+    h1.push_back(v[0]);
+    h2.push_back(v[1]);
+  });
+  const double eps_s = 3.378e6 * kRm / (kE * kH);
+  const double peak = 0.5 * (*std::max_element(h1.begin(), h1.end()) + *std::max_element(h2.begin(), h2.end()));
+  EXPECT_NEAR(peak / eps_s, 2.0, 0.1) << "amplification";
+  // Behind the front the hoop strain rings about ε_s.
+  const double f = test::crossing_frequency(t, h1, 0.1 / 2374 + 5e-6, eps_s);
+  EXPECT_NEAR(f / 39.8e3, 1.0, 0.05) << "ring frequency " << f;
+  RecordProperty("amplification", std::to_string(peak / eps_s));
+  RecordProperty("ring_frequency_Hz", std::to_string(f));
+}
+
+TEST(Dynamic, CjTaylorLoadAtTheNotchStation) {
+  // A 0.2 m segment centred on the Chao notch station (1.975 m from the closed end): the gauge sees the CJ
+  // front followed by the Taylor–Zel'dovich decay. Tang FD on the full geometry: Φ = 1.97 (reference_data.md
+  // §4); the wall carries p − p1, so the static reference is (p_CJ − p1) R/(Eh).
+  Sim sim({"tube.length=\"0.2 m\"", "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
+           "load.source=\"cj_tz\"", "load.ignition_distance=\"1.875 m\"", "time.end=\"70 us\"",
+           R"(probe=[{name="h1", z="0.1 m", theta="45 deg"}, {name="h2", z="0.1 m", theta="225 deg"}])"});
+  std::vector<double> h;
+  sim.run([&](double, const std::vector<double>& v) { h.push_back(0.5 * (v[0] + v[1])); });
+  const double eps_s = (3.378e6 - 100e3) * kRm / (kE * kH);
+  const double phi = *std::max_element(h.begin(), h.end()) / eps_s;
+  EXPECT_NEAR(phi, 1.97, 0.1);
+  RecordProperty("amplification", std::to_string(phi));
+}
