@@ -32,13 +32,6 @@ Slot slot_of(const Case& c) {
 
 }  // namespace
 
-double angle_difference(double a_rad, double b_rad) {
-  double d = std::fmod(a_rad - b_rad, 2 * kPi);
-  if (d <= -kPi) d += 2 * kPi;
-  if (d > kPi) d -= 2 * kPi;
-  return d;
-}
-
 bool inside_slot(const Case& c, double r_m, double theta_rad, double z_m) {
   const Slot s = slot_of(c);
   if (!s.on) return false;

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "detfrac/core/angles.hpp"
 #include "detfrac/core/case.hpp"
 
 namespace detfrac::geometry {
@@ -57,8 +58,6 @@ TubeParticles build_tube(const Case& c);
 // notch is disabled). Boundaries count as outside, so a particle exactly on the slot face is kept.
 bool inside_slot(const Case& c, double r_m, double theta_rad, double z_m);
 
-// Signed angle difference a - b reduced to (-pi, pi].
-double angle_difference(double a_rad, double b_rad);
 
 }  // namespace detfrac::geometry
 

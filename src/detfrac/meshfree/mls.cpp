@@ -8,18 +8,11 @@
 #include <Eigen/Cholesky>
 #include <fmt/format.h>
 
+#include "detfrac/core/angles.hpp"
 #include "detfrac/core/errors.hpp"
 
 namespace detfrac::meshfree {
 namespace {
-
-double reduce_angle(double d) {
-  constexpr double pi = std::numbers::pi;
-  d = std::fmod(d, 2 * pi);
-  if (d <= -pi) d += 2 * pi;
-  if (d > pi) d -= 2 * pi;
-  return d;
-}
 
 template <int NB>
 Eigen::Matrix<double, NB, 1> basis_of(const Eigen::Vector3d& xi) {
@@ -107,7 +100,7 @@ bool shape_at(const Eigen::Vector3d& X, double r, double theta, double z, std::s
   for (std::size_t j = 0; j < n; ++j) {
     const auto J = static_cast<std::size_t>(nbrs[j]);
     const double dr = r - cyl.r_m[J];
-    const double dth = reduce_angle(theta - cyl.theta_rad[J]);
+    const double dth = angle_difference(theta, cyl.theta_rad[J]);
     const double dz = z - cyl.z_m[J];
     const double a = dr / sup.a_r_m, b = sup.mean_radius_m * dth / sup.a_theta_m, cc = dz / sup.a_z_m;
     const double sv = std::sqrt(a * a + b * b + cc * cc);

@@ -6,6 +6,8 @@
 
 #include <nanoflann.hpp>
 
+#include "detfrac/core/angles.hpp"
+
 namespace detfrac::meshfree {
 namespace {
 
@@ -20,14 +22,6 @@ struct Cloud {
 };
 
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3, std::uint32_t>;
-
-double reduce_angle(double d) {
-  constexpr double pi = std::numbers::pi;
-  d = std::fmod(d, 2 * pi);
-  if (d <= -pi) d += 2 * pi;
-  if (d > pi) d -= 2 * pi;
-  return d;
-}
 
 }  // namespace
 
@@ -46,7 +40,7 @@ Cylindrical Cylindrical::from(const std::vector<Eigen::Vector3d>& X) {
 
 double support_s2(const Support& sup, double r1, double t1, double z1, double r2, double t2, double z2) {
   const double a = (r1 - r2) / sup.a_r_m;
-  const double b = sup.mean_radius_m * reduce_angle(t1 - t2) / sup.a_theta_m;
+  const double b = sup.mean_radius_m * angle_difference(t1, t2) / sup.a_theta_m;
   const double c = (z1 - z2) / sup.a_z_m;
   return a * a + b * b + c * c;
 }

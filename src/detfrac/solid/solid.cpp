@@ -98,20 +98,24 @@ void Solid::set_velocity(const std::vector<Eigen::Vector3d>& v) {
   apply_constraints(v_half_, t_);
 }
 
-void Solid::apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const {
-  const double V = case_.boundary.downstream_velocity_m_s;
-  const double ramp = case_.boundary.ramp_s;
-  const double vz = ramp > 0 ? V * std::min(1.0, t / ramp) : V;
-  for (auto i : fixed_list_) {
-    const auto k = static_cast<std::size_t>(i);
-    if (fixed_[k] == 1) {
-      v[k].setZero();
-    } else {
-      // Pulled end: axial velocity prescribed; held radially and circumferentially when the ends are clamped.
-      if (case_.tube.ends == TubeEnds::clamped) v[k].head<2>().setZero();
-      v[k].z() = vz;
-    }
+double Solid::pulled_end_velocity(double t) const {
+  const double V = case_.boundary.downstream_velocity_m_s, ramp = case_.boundary.ramp_s;
+  return ramp > 0 ? V * std::min(1.0, t / ramp) : V;
+}
+
+void Solid::constrain(std::size_t i, Eigen::Vector3d& v, double vz) const {
+  if (fixed_[i] == 1) {
+    v.setZero();
+  } else if (fixed_[i] == 2) {
+    // Pulled end: axial velocity prescribed; held radially and circumferentially when the ends are clamped.
+    if (case_.tube.ends == TubeEnds::clamped) v.head<2>().setZero();
+    v.z() = vz;
   }
+}
+
+void Solid::apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const {
+  const double vz = pulled_end_velocity(t);
+  for (auto i : fixed_list_) constrain(static_cast<std::size_t>(i), v[static_cast<std::size_t>(i)], vz);
 }
 
 void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
@@ -251,20 +255,12 @@ void Solid::step(PhaseTimers& timers) {
     // The initial velocity is v_0 at t = 0, so the first kick is a half step: v_1/2 = v_0 + dt/2 a_0.
     const double kick = steps_ == 0 ? 0.5 * dt : dt;
     const double a1 = 1 - 0.5 * c * kick, a2 = 1.0 / (1 + 0.5 * c * kick);
-    const double V = case_.boundary.downstream_velocity_m_s, ramp = case_.boundary.ramp_s;
-    const double t_mid = t_ + 0.5 * dt;
-    const double vz = ramp > 0 ? V * std::min(1.0, t_mid / ramp) : V;
-    const bool clamped = case_.tube.ends == TubeEnds::clamped;
+    const double vz = pulled_end_velocity(t_ + 0.5 * dt);
 #pragma omp parallel for schedule(static) reduction(+ : dw_int, dw_ext, dw_damp, dw_react)
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d v_old = v_half_[i];
       Eigen::Vector3d v_new = a2 * (a1 * v_old + kick * (f_ext_[i] - f_int_[i]) / mass_[i]);
-      if (fixed_[i] == 1) {
-        v_new.setZero();
-      } else if (fixed_[i] == 2) {
-        if (clamped) v_new.head<2>().setZero();
-        v_new.z() = vz;
-      }
+      if (fixed_[i]) constrain(i, v_new, vz);
       v_half_[i] = v_new;
       const Eigen::Vector3d v_mid = 0.5 * (v_old + v_new);
       // First half of the trapezoidal work over [t_n, t_n+1]: forces at t_n times du = dt v_{n+1/2}.

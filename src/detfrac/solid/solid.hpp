@@ -78,6 +78,8 @@ class Solid {
   void compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
                       std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers);
   void apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const;
+  void constrain(std::size_t i, Eigen::Vector3d& v, double vz) const;  // one particle's end condition
+  double pulled_end_velocity(double t) const;
   void check_state() ;
 
   const Case& case_;
