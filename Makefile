@@ -19,8 +19,11 @@ run: build
 	@$(DETFRAC) run $(CASE) --out $(OUT)
 	@echo "results: $(abspath $(OUT))  (open particles.pvd in ParaView; pictures *.png)"
 
+# Unit tests in parallel; the verification runs one at a time, each using both cores through OpenMP
+# (two OpenMP runs on two cores would oversubscribe them and slow both several-fold).
 test: build
-	@ctest --preset $(PRESET) -j2
+	@ctest --test-dir $(BUILD) --output-on-failure -L unit -j2
+	@ctest --test-dir $(BUILD) --output-on-failure -L 'verification|regression' -j1
 
 test-asan:
 	@$(MAKE) test PRESET=asan

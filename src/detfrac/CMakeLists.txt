@@ -4,6 +4,7 @@ add_library(detfrac_lib STATIC
   geometry/tube.cpp
   meshfree/neighbours.cpp meshfree/mls.cpp
   load/wall_pressure.cpp
+  material/viscoplastic.cpp
   solid/solid.cpp solid/probes.cpp
   io/atomic_file.cpp io/vtu.cpp io/csv.cpp
   run/pipeline.cpp run/report.cpp
