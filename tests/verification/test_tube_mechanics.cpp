@@ -41,6 +41,22 @@ TEST(Static, LameHoopStrainOpenEnds) {
   RecordProperty("hoop_strain_rel_error", std::to_string(last[0] / eps - 1));
 }
 
+TEST(Static, ViscoplasticTubeBelowYieldIsLame) {
+  // σ̄ ≈ 77 MPa ≪ g = 275 MPa: the overstress law flows at ε̇0 (σ̄/g)^m ≈ 1e-58 1/s, so the hypoelastic
+  // Jaumann response must give the elastic Lamé strain, and no heat.
+  Sim sim({"tube.length=\"30 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
+           "material.model=\"thermo_viscoplastic\"", "load.source=\"static\"", "load.pressure=\"3.378 MPa\"",
+           "load.ramp=\"40 us\"", "time.end=\"150 us\"", "time.damping=\"3e5 1/s\"",
+           R"(probe=[{name="hoop", z="15 mm", theta="10 deg"}, {name="T", z="15 mm", quantity="temperature"}, {name="ep", z="15 mm", quantity="plastic_strain"}])"});
+  std::vector<double> last;
+  sim.run([&](double, const std::vector<double>& v) { last = v; });
+  const double eps = lame_hoop_strain(3.378e6, kRm);
+  EXPECT_NEAR(last[0] / eps, 1.0, 0.01) << "hoop strain " << last[0] << " vs Lamé " << eps;
+  EXPECT_NEAR(last[1], 295.0, 1e-6);
+  EXPECT_LT(last[2], 1e-12);
+  EXPECT_LT(sim.solid->energies().balance_error(), 1e-3);
+}
+
 TEST(Dynamic, BreathingFrequencyFreeShortTube) {
   Sim sim({"tube.length=\"15 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"1 mm\"",
            "initial.radial_velocity=\"1 m/s\"", "time.end=\"200 us\"",

@@ -10,6 +10,7 @@ namespace detfrac {
 enum class TubeEnds { clamped, free };
 enum class Basis { quadratic, linear };
 enum class MaterialModel { elastic, thermo_viscoplastic };
+enum class TemperatureDependence { none, seed };
 enum class LoadSource { none, static_pressure, step, cj_tz, gas, table };
 enum class FractureCriterion { max_principal, plastic_strain };
 enum class GasSolver { particles, finite_volume };
@@ -60,6 +61,11 @@ struct Case {
   struct {
     MaterialModel model;
     double density_kg_m3, youngs_modulus_Pa, poisson_ratio, yield_stress_Pa;
+    // thermo_viscoplastic (methods.md §1.4)
+    double reference_plastic_strain, hardening_exponent, rate_sensitivity, reference_strain_rate_1_s;
+    double softening_delta, softening_kappa_K, reference_temperature_K, heat_capacity_J_kgK, taylor_quinney;
+    double thermal_expansion_1_K, theta;
+    TemperatureDependence temperature_dependence;
   } material{};
 
   struct {

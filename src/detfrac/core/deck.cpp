@@ -179,6 +179,34 @@ std::vector<KeySpec> build_schema() {
   s.push_back(quantity("material.yield_stress", pressure(), "\"275 MPa\"", positive(),
                        "Initial yield stress sigma_0 (also the reference of `fracture.threshold_factor`).",
                        [](Case& c, double v) { c.material.yield_stress_Pa = v; }));
+  s.push_back(real("material.reference_plastic_strain", "0.001", positive(), "thermo_viscoplastic: eps_0 of the hardening law g = sigma_0 (1 + eps/eps_0)^N (...).",
+                   [](Case& c, double v) { c.material.reference_plastic_strain = v; }));
+  s.push_back(real("material.hardening_exponent", "0.07", closed(0.0, 1.0), "thermo_viscoplastic: hardening exponent N (the seed's 1/n).",
+                   [](Case& c, double v) { c.material.hardening_exponent = v; }));
+  s.push_back(real("material.rate_sensitivity", "100", closed(1.0, 1000.0), "thermo_viscoplastic: rate exponent m of eps_dot = eps_dot_0 (sigma/g)^m (the seed's 1/m).",
+                   [](Case& c, double v) { c.material.rate_sensitivity = v; }));
+  s.push_back(quantity("material.reference_strain_rate", rate(), "\"1e-3 1/s\"", positive(), "thermo_viscoplastic: reference strain rate eps_dot_0.",
+                       [](Case& c, double v) { c.material.reference_strain_rate_1_s = v; }));
+  s.push_back(real("material.softening_delta", "0.21", closed(0.0, 1.0),
+                   "thermo_viscoplastic: thermal softening delta in {1 - delta [exp((T - T0)/kappa) - 1]} (Johnson-Cook fit, methods.md 1.4).",
+                   [](Case& c, double v) { c.material.softening_delta = v; }));
+  s.push_back(quantity("material.softening_kappa", temperature(), "\"297 K\"", positive(), "thermo_viscoplastic: thermal softening kappa.",
+                       [](Case& c, double v) { c.material.softening_kappa_K = v; }));
+  s.push_back(quantity("material.reference_temperature", temperature(), "\"295 K\"", positive(), "Initial and reference temperature T0.",
+                       [](Case& c, double v) { c.material.reference_temperature_K = v; }));
+  s.push_back(quantity("material.heat_capacity", specific_heat(), "\"896 J/(kg K)\"", positive(), "thermo_viscoplastic: specific heat c_p.",
+                       [](Case& c, double v) { c.material.heat_capacity_J_kgK = v; }));
+  s.push_back(real("material.taylor_quinney", "0.9", closed(0.0, 1.0), "thermo_viscoplastic: fraction chi of plastic work turned into heat.",
+                   [](Case& c, double v) { c.material.taylor_quinney = v; }));
+  s.push_back(quantity("material.thermal_expansion", inverse_temperature(), "\"2.2e-5 1/K\"", non_negative(),
+                       "thermo_viscoplastic: linear thermal expansion alpha at T0.",
+                       [](Case& c, double v) { c.material.thermal_expansion_1_K = v; }));
+  s.push_back(enumeration("material.temperature_dependence", {"none", "seed"}, "none",
+                          "thermo_viscoplastic: `none` keeps E, nu, sigma_0, alpha constant (softening through delta-kappa only); `seed` uses "
+                          "the seed's E(T), nu(T), sigma_0(T), alpha(T) (then set softening_delta = 0 so the two do not both soften).",
+                          [](Case& c, int v) { c.material.temperature_dependence = static_cast<TemperatureDependence>(v); }));
+  s.push_back(real("material.theta", "0.5", closed(0.0, 1.0), "thermo_viscoplastic: theta of the Peirce-Shih-Needleman rate tangent update.",
+                   [](Case& c, double v) { c.material.theta = v; }));
   // [load]
   s.push_back(enumeration("load.source", {"none", "static", "step", "cj_tz", "gas", "table"}, "none",
                           "Internal pressure p(z, t) on the inner surface: none; static (uniform, ramped); step (a front moving at "

@@ -56,10 +56,6 @@ void require_supported(const Case& c) {
   };
   if (c.load.source == LoadSource::gas) missing("load.source", "the gas-dynamics load \"gas\"", 5);
   if (c.fracture.enabled) missing("fracture.enabled", "fracture", 6);
-  if (c.material.model != MaterialModel::elastic) missing("material.model", "the thermo-viscoplastic model", 4);
-  for (std::size_t i = 0; i < c.probes.size(); ++i)
-    if (c.probes[i].quantity == ProbeQuantity::temperature || c.probes[i].quantity == ProbeQuantity::plastic_strain)
-      missing(fmt::format("probe[{}].quantity", i), "temperature and plastic strain (thermo-viscoplastic material)", 4);
   if (c.load.source == LoadSource::table && c.load.file.empty())
     throw InputError("load.file: load.source = \"table\" needs a CSV file (load.file = \"p_zt.csv\")");
   if (c.load.source == LoadSource::cj_tz && c.load.cj_pressure_Pa <= c.load.initial_pressure_Pa)
@@ -144,7 +140,7 @@ namespace {
 
 // Point fields of one snapshot, in the order the deck lists them.
 struct Snapshot {
-  std::vector<double> points, displacement, velocity, stress, effective, volume, layer, zeros;
+  std::vector<double> points, displacement, velocity, stress, effective, volume, layer, zeros, temperature, plastic;
 };
 
 void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, const fs::path& dir, const std::string& name,
@@ -159,6 +155,8 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
   sn.volume = s.tube.volume_m3;
   sn.layer.resize(n);
   sn.zeros.assign(n, 0.0);
+  sn.temperature.resize(n);
+  sn.plastic.resize(n);
   const auto& x = sol.position();
   const auto& X = sol.reference();
   const auto& v = sol.velocity();
@@ -171,8 +169,9 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
     const Eigen::Matrix3d sig = sol.cauchy_stress(i);
     const double comp[6] = {sig(0, 0), sig(1, 1), sig(2, 2), sig(0, 1), sig(1, 2), sig(0, 2)};
     std::copy(comp, comp + 6, sn.stress.begin() + static_cast<std::ptrdiff_t>(6 * i));
-    const Eigen::Matrix3d dev = sig - sig.trace() / 3.0 * Eigen::Matrix3d::Identity();
-    sn.effective[i] = std::sqrt(1.5 * dev.cwiseProduct(dev).sum());
+    sn.effective[i] = sol.effective_stress_Pa(i);
+    sn.temperature[i] = sol.temperature_K(i);
+    sn.plastic[i] = sol.plastic_strain(i);
     sn.layer[i] = s.tube.layer[i];
   }
   std::vector<io::PointField> fields;
@@ -184,7 +183,8 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
     else if (f == "volume") fields.push_back({f, 1, sn.volume});
     else if (f == "layer") fields.push_back({f, 1, sn.layer});
     else if (f == "damage") fields.push_back({f, 1, sn.zeros});  // no fracture in this build: nothing is broken
-    // temperature and plastic_strain belong to the thermo-viscoplastic material (issue 4)
+    else if (f == "temperature") fields.push_back({f, 1, sn.temperature});
+    else if (f == "plastic_strain") fields.push_back({f, 1, sn.plastic});
   }
   io::write_vtu(dir / name, sn.points, fields, sol.time_s());
   pvd.add(sol.time_s(), name);

@@ -59,14 +59,19 @@ std::vector<double> ProbeSet::values(const Solid& s, const load::WallPressure& l
       case ProbeQuantity::axial_strain: v = (F * p.ez).norm() - 1.0; break;
       case ProbeQuantity::radial_displacement: v = u.dot(p.er); break;
       case ProbeQuantity::pressure: v = load.pressure_Pa(p.X.z() + u.z(), s.time_s()); break;
-      case ProbeQuantity::effective_stress: {
-        const Eigen::Matrix3d sig = s.cauchy_of(F);
-        const Eigen::Matrix3d dev = sig - sig.trace() / 3.0 * Eigen::Matrix3d::Identity();
-        v = std::sqrt(1.5 * dev.cwiseProduct(dev).sum());
+      case ProbeQuantity::effective_stress:
+      case ProbeQuantity::temperature:
+      case ProbeQuantity::plastic_strain: {
+        // Particle values interpolated with the shape functions of the point.
+        for (std::size_t k = 0; k < p.nbrs.size(); ++k) {
+          const auto j = static_cast<std::size_t>(p.nbrs[k]);
+          const double q = p.spec.quantity == ProbeQuantity::temperature    ? s.temperature_K(j)
+                           : p.spec.quantity == ProbeQuantity::plastic_strain ? s.plastic_strain(j)
+                                                                              : s.effective_stress_Pa(j);
+          v += p.shape.N[k] * q;
+        }
         break;
       }
-      case ProbeQuantity::temperature:
-      case ProbeQuantity::plastic_strain: v = std::nan(""); break;  // refused by run::require_supported until issue 4
     }
     out.push_back(v);
   }

@@ -1,7 +1,8 @@
 // probes.hpp — point probes (DESIGN.md [[probe]]): values at (z, θ, r) interpolated with the MLS shape
 // functions of the point, u^h = Σ N_J u_J and F^h = Σ x_J ⊗ ∇N_J, so a probe between particles reads
 // the same field the weak form integrates. Strains are engineering stretches of the local material
-// lines: hoop |F e_θ| − 1, axial |F e_z| − 1.
+// lines: hoop |F e_θ| − 1, axial |F e_z| − 1. Temperature, plastic strain and effective stress are the
+// particles' values interpolated with the same shape functions.
 #pragma once
 #include <string>
 #include <vector>

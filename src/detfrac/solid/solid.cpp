@@ -39,6 +39,30 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   const double ds = std::sqrt(c.tube.mean_radius_m() * tube.lattice.dtheta_rad * tube.lattice.dz_m);
   stab_c_ = c.meshfree.stabilisation * c.material.youngs_modulus_Pa / (ds * ds);
 
+  if (c.material.model == MaterialModel::thermo_viscoplastic) {
+    material::ViscoplasticParams vp;
+    vp.E_Pa = c.material.youngs_modulus_Pa;
+    vp.nu = c.material.poisson_ratio;
+    vp.yield_stress_Pa = c.material.yield_stress_Pa;
+    vp.reference_plastic_strain = c.material.reference_plastic_strain;
+    vp.hardening_exponent = c.material.hardening_exponent;
+    vp.rate_sensitivity = c.material.rate_sensitivity;
+    vp.reference_strain_rate = c.material.reference_strain_rate_1_s;
+    vp.softening_delta = c.material.softening_delta;
+    vp.softening_kappa_K = c.material.softening_kappa_K;
+    vp.reference_temperature_K = c.material.reference_temperature_K;
+    vp.heat_capacity_J_per_kgK = c.material.heat_capacity_J_kgK;
+    vp.taylor_quinney = c.material.taylor_quinney;
+    vp.thermal_expansion_1_per_K = c.material.thermal_expansion_1_K;
+    vp.density_kg_m3 = c.material.density_kg_m3;
+    vp.seed_temperature_dependence = c.material.temperature_dependence == TemperatureDependence::seed;
+    vp.theta = c.material.theta;
+    vp_.emplace(vp);
+    vp_state_.assign(n, vp_->initial_state());
+    F_committed_.assign(n, Eigen::Matrix3d::Identity());
+    energy_.hyperelastic = false;
+  }
+
   fixed_.assign(n, 0);
   const bool pull = c.boundary.downstream_velocity_m_s != 0.0;
   if (c.tube.ends == TubeEnds::clamped || pull)
@@ -59,6 +83,8 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   }
   good_x_ = x_;
   good_v_ = v_half_;
+  good_vp_state_ = vp_state_;
+  good_F_committed_ = F_committed_;
 }
 
 double Solid::mass_kg() const {
@@ -72,10 +98,10 @@ Eigen::Matrix3d Solid::cauchy_stress(std::size_t i) const {
   return VP_[i] * F_[i].transpose() / (J * volume_[i]);
 }
 
-Eigen::Matrix3d Solid::cauchy_of(const Eigen::Matrix3d& F) const {
-  Eigen::Matrix3d P;
-  if (!law_.first_piola(F, P)) return Eigen::Matrix3d::Constant(std::nan(""));
-  return P * F.transpose() / F.determinant();
+double Solid::effective_stress_Pa(std::size_t i) const {
+  const Eigen::Matrix3d sig = cauchy_stress(i);
+  const Eigen::Matrix3d dev = sig - sig.trace() / 3.0 * Eigen::Matrix3d::Identity();
+  return std::sqrt(1.5 * dev.cwiseProduct(dev).sum());
 }
 
 void Solid::hold(const std::vector<std::int32_t>& particles) {
@@ -89,7 +115,7 @@ void Solid::hold(const std::vector<std::int32_t>& particles) {
 
 void Solid::set_positions(const std::vector<Eigen::Vector3d>& x) {
   x_ = x;
-  compute_forces(x_, t_, f_int_, f_ext_, nullptr);
+  compute_forces(x_, t_, f_int_, f_ext_, nullptr, vp_ ? Mode::refresh : Mode::advance);
   forces_current_ = true;
 }
 
@@ -119,7 +145,7 @@ void Solid::apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const {
 }
 
 void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
-                           std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers) {
+                           std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers, Mode mode) {
   const std::size_t n = x.size();
   const auto& off = nbrs_.offset;
   const auto& idx = nbrs_.index;
@@ -144,7 +170,19 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std:
       }
       F_[i] = F;
       Eigen::Matrix3d P;
-      if (!law_.first_piola(F, P)) {
+      bool ok = true;
+      double psi = 0;
+      if (!vp_ || mode == Mode::elastic_probe) {
+        ok = law_.first_piola(F, P);
+        if (ok) psi = law_.energy_density(F);
+      } else if (mode == Mode::advance) {
+        ok = vp_->update(F_committed_[i], F, dt_, vp_state_[i], P) == material::Viscoplastic::Status::ok;
+        if (ok) F_committed_[i] = F;
+      } else {
+        ok = F.determinant() > 0;
+        if (ok) P = vp_state_[i].tau * F.inverse().transpose();
+      }
+      if (!ok) {
 #pragma omp critical
         bad = static_cast<std::int64_t>(i);
         P.setZero();
@@ -152,14 +190,15 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std:
       VP_[i] = volume_[i] * P;
       const Eigen::Vector3d r = x[i] - xh;
       VcR_[i] = volume_[i] * stab_c_ * r;
-      energy += volume_[i] * (law_.energy_density(F) + 0.5 * stab_c_ * r.squaredNorm());
+      energy += volume_[i] * (psi + 0.5 * stab_c_ * r.squaredNorm());
     }
   }
   strain_energy_ = energy;
   if (bad >= 0) {
     const auto i = static_cast<std::size_t>(bad);
-    throw NumericalError(fmt::format("material point {} at X = ({:.4g}, {:.4g}, {:.4g}) m inverted (det F = {:.3g}) at t = {:.6g} s, step {}",
-                                     i, X_[i].x(), X_[i].y(), X_[i].z(), F_[i].determinant(), t, steps_));
+    throw NumericalError(fmt::format("material point {} at X = ({:.4g}, {:.4g}, {:.4g}) m failed (det F = {:.3g}{}) at t = {:.6g} s, step {}",
+                                     i, X_[i].x(), X_[i].y(), X_[i].z(), F_[i].determinant(),
+                                     vp_ ? ", or a non-finite viscoplastic update" : "", t, steps_));
   }
   {
     std::optional<PhaseTimers::Scope> s;
@@ -217,6 +256,8 @@ void Solid::check_state() {
   good_t_ = t_;
   good_steps_ = steps_;
   good_energy_ = energy_;
+  good_vp_state_ = vp_state_;
+  good_F_committed_ = F_committed_;
 }
 
 void Solid::restore_last_good() {
@@ -225,10 +266,12 @@ void Solid::restore_last_good() {
   t_ = good_t_;
   steps_ = good_steps_;
   energy_ = good_energy_;
+  vp_state_ = good_vp_state_;
+  F_committed_ = good_F_committed_;
   forces_current_ = false;
   std::vector<Eigen::Vector3d> fi(x_.size()), fe(x_.size(), Eigen::Vector3d::Zero());
   try {
-    compute_forces(x_, t_, fi, fe, nullptr);  // refresh F and stresses for output
+    compute_forces(x_, t_, fi, fe, nullptr, Mode::refresh);  // F and stresses of that state, for output
   } catch (const NumericalError&) {
   }
 }
@@ -236,7 +279,7 @@ void Solid::restore_last_good() {
 void Solid::step(PhaseTimers& timers) {
   const std::size_t n = x_.size();
   if (!forces_current_) {
-    compute_forces(x_, t_, f_int_, f_ext_, &timers);
+    compute_forces(x_, t_, f_int_, f_ext_, &timers, Mode::refresh);
     forces_current_ = true;
   }
   if (steps_ == 0) {
@@ -244,7 +287,7 @@ void Solid::step(PhaseTimers& timers) {
     for (std::size_t i = 0; i < n; ++i) ke0 += 0.5 * mass_[i] * v_half_[i].squaredNorm();
     energy_.kinetic_J = ke0;
     energy_.strain_energy_J = strain_energy_;
-    energy_.initial_J = ke0 + strain_energy_;
+    energy_.initial_J = ke0 + (energy_.hyperelastic ? strain_energy_ : 0.0);
     energy_.scale_J = std::max(ke0, strain_energy_);
   }
   const double dt = dt_;
@@ -306,14 +349,14 @@ double Solid::critical_time_step(int max_iterations) {
   std::mt19937_64 rng(12345);
   std::normal_distribution<double> g;
   for (std::size_t i = 0; i < n; ++i) v[i] = fixed_[i] ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g(rng), g(rng), g(rng));
-  compute_forces(x_, t_, f0, fe, nullptr);
+  compute_forces(x_, t_, f0, fe, nullptr, Mode::elastic_probe);
   const double scale = 1e-9;  // metres of perturbation: linear response, far above round-off
   double lambda = 0, lambda_prev = 0;
   for (int it = 0; it < max_iterations; ++it) {
     double vmax = 0;
     for (const auto& vi : v) vmax = std::max(vmax, vi.cwiseAbs().maxCoeff());
     for (std::size_t i = 0; i < n; ++i) x[i] = x_[i] + (scale / vmax) * v[i];
-    compute_forces(x, t_, f1, fe, nullptr);
+    compute_forces(x, t_, f1, fe, nullptr, Mode::elastic_probe);
     double num = 0, den = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (fixed_[i]) continue;
@@ -334,7 +377,7 @@ double Solid::critical_time_step(int max_iterations) {
     lambda_prev = lambda;
   }
   // Restore the stresses of the current state.
-  compute_forces(x_, t_, f_int_, f_ext_, nullptr);
+  compute_forces(x_, t_, f_int_, f_ext_, nullptr, Mode::refresh);
   forces_current_ = true;
   return 2.0 / std::sqrt(lambda);
 }

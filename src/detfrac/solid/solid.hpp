@@ -9,6 +9,7 @@
 // integration (efg_notes.md). docs/theory.md gives the reasons for this choice.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -18,6 +19,7 @@
 #include "detfrac/geometry/tube.hpp"
 #include "detfrac/load/wall_pressure.hpp"
 #include "detfrac/material/elastic.hpp"
+#include "detfrac/material/viscoplastic.hpp"
 #include "detfrac/meshfree/mls.hpp"
 #include "detfrac/meshfree/neighbours.hpp"
 
@@ -28,12 +30,15 @@ struct Energies {
   // U = Σ V ψ(F) + Π_stab; work of the internal, external, damping forces by the trapezoidal rule.
   double kinetic_J = 0, strain_energy_J = 0, internal_work_J = 0, external_work_J = 0, damping_work_J = 0;
   double initial_J = 0;  // KE + U at t = 0
+  bool hyperelastic = true;  // false: no stored energy function, the balance uses the internal work
   double scale_J = 0;    // running maximum of max(KE, U, |W_ext|)
   // |KE + U + W_damp − W_ext − E_0| / scale (Belytschko, Liu & Moran, Nonlinear FE, §6.2.3): the energy
   // balance of the discrete system, relative to the largest energy reached so far. For a hyperelastic
   // solid this measures the consistency of forces and energy and the time-integration error.
   double balance_error() const;
-  double imbalance_J() const { return kinetic_J + strain_energy_J + damping_work_J - external_work_J - initial_J; }
+  double imbalance_J() const {
+    return kinetic_J + (hyperelastic ? strain_energy_J : internal_work_J) + damping_work_J - external_work_J - initial_J;
+  }
 };
 
 class Solid {
@@ -63,8 +68,11 @@ class Solid {
   // Cauchy stress σ = P Fᵀ / J at each particle.
   Eigen::Matrix3d cauchy_stress(std::size_t i) const;
   double mass_kg() const;
-  // Cauchy stress of the material law at a deformation gradient (probes interpolate F, then ask the law).
-  Eigen::Matrix3d cauchy_of(const Eigen::Matrix3d& F) const;
+  // Material state at each particle: temperature (T0 for the elastic law), equivalent plastic strain and
+  // effective (von Mises) Cauchy stress.
+  double temperature_K(std::size_t i) const { return vp_ ? vp_state_[i].T_K : case_.material.reference_temperature_K; }
+  double plastic_strain(std::size_t i) const { return vp_ ? vp_state_[i].eqps : 0.0; }
+  double effective_stress_Pa(std::size_t i) const;
 
   void set_velocity(const std::vector<Eigen::Vector3d>& v);
   // Holds these particles where they are (velocity zero), in addition to the deck's end conditions.
@@ -75,8 +83,12 @@ class Solid {
   void restore_last_good();
 
  private:
+  // advance: the material moves from the committed F to F(x) over dt (once per step); refresh: stresses of
+  // the committed state at F(x) without updating it; elastic_probe: the elastic law at F(x), for the
+  // time-step estimate (the elastic moduli bound ω_max of the viscoplastic solid too).
+  enum class Mode { advance, refresh, elastic_probe };
   void compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
-                      std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers);
+                      std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers, Mode mode = Mode::advance);
   void apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const;
   void constrain(std::size_t i, Eigen::Vector3d& v, double vz) const;  // one particle's end condition
   double pulled_end_velocity(double t) const;
@@ -87,6 +99,9 @@ class Solid {
   const meshfree::ShapeTable& shapes_;
   const load::WallPressure& load_;
   material::NeoHookean law_;
+  std::optional<material::Viscoplastic> vp_;
+  std::vector<material::ViscoplasticState> vp_state_, good_vp_state_;
+  std::vector<Eigen::Matrix3d> F_committed_, good_F_committed_;
   double stab_c_ = 0;  // Pa/m²
 
   std::vector<Eigen::Vector3d> X_, x_, v_half_, f_int_, f_ext_;
