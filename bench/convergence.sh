@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # convergence.sh — refinement study of the elastic EFG tube against closed forms:
-#   static hoop strain at mid-wall under 3.378 MPa, open (free) ends  -> Lamé, computed here;
+#   static hoop strain at mid-wall under 3.378 MPa, open (free) ends  -> Lamé, computed here
+#     (60 mm tube, gauge at mid-length: far enough from the free ends that their disturbance has decayed);
 #   breathing frequency of a short free tube after a radial kick      -> sqrt(E/rho)/(2 pi R_mean).
 # Refines the in-plane spacing and the number of layers together. Prints one line per level and the
 # observed order p = log(e1/e2)/log(h1/h2) between successive levels.
@@ -8,16 +9,16 @@
 set -euo pipefail
 bin=${1:-build/release/apps/detfrac}
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
-levels=("3 2.0" "4 1.5" "6 1.0")
+levels=("3 2.0" "3 1.5" "4 1.5" "6 1.0")
 py=/usr/bin/python3
 printf '%-8s %-10s %-9s %-14s %-12s %-14s %-12s\n' layers spacing nodes static_err breath_err static_order breath_order
 prev=""
 for lv in "${levels[@]}"; do
   set -- $lv; L=$1; S=$2
   common=(--set tube.ends=free --set notch.enabled=false --set particles.layers=$L --set "particles.spacing=\"$S mm\"" --set output.interval=1)
-  "$bin" run cases/chao_2in.toml --out "$work/s" "${common[@]}" --set 'tube.length="15 mm"' --set load.source=static \
+  "$bin" run cases/chao_2in.toml --out "$work/s" "${common[@]}" --set 'tube.length="60 mm"' --set load.source=static \
     --set 'load.pressure="3.378 MPa"' --set 'load.ramp="40 us"' --set 'time.end="150 us"' --set 'time.damping="3e5 1/s"' \
-    --set 'probe=[{name="hoop", z="7.5 mm", theta="10 deg"}]' >/dev/null 2>&1
+    --set 'probe=[{name="hoop", z="30 mm", theta="10 deg"}]' >/dev/null 2>&1
   "$bin" run cases/chao_2in.toml --out "$work/b" "${common[@]}" --set 'tube.length="15 mm"' --set load.source=none \
     --set 'initial.radial_velocity="1 m/s"' --set 'time.end="200 us"' \
     --set 'probe=[{name="ur", z="7.5 mm", theta="30 deg", quantity="radial_displacement"}]' >/dev/null 2>&1

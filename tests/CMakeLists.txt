@@ -27,3 +27,7 @@ add_executable(detfrac_verification_tests verification/test_tube_mechanics.cpp v
   verification/test_tang.cpp)
 target_link_libraries(detfrac_verification_tests PRIVATE detfrac_lib GTest::gtest_main detfrac_warnings)
 gtest_discover_tests(detfrac_verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
+
+add_test(NAME paraview_reads_output
+  COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paraview_reads.py $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
+set_tests_properties(paraview_reads_output PROPERTIES LABELS unit SKIP_RETURN_CODE 77)

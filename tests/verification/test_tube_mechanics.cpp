@@ -44,7 +44,7 @@ TEST(Static, LameHoopStrainOpenEnds) {
 TEST(Static, ViscoplasticTubeBelowYieldIsLame) {
   // σ̄ ≈ 77 MPa ≪ g = 275 MPa: the overstress law flows at ε̇0 (σ̄/g)^m ≈ 1e-58 1/s, so the hypoelastic
   // Jaumann response must give the elastic Lamé strain, and no heat.
-  Sim sim({"tube.length=\"30 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
+  Sim sim({"tube.length=\"30 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"2 mm\"",
            "material.model=\"thermo_viscoplastic\"", "load.source=\"static\"", "load.pressure=\"3.378 MPa\"",
            "load.ramp=\"40 us\"", "time.end=\"150 us\"", "time.damping=\"3e5 1/s\"",
            R"(probe=[{name="hoop", z="15 mm", theta="10 deg"}, {name="T", z="15 mm", quantity="temperature"}, {name="ep", z="15 mm", quantity="plastic_strain"}])"});

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace detfrac {
@@ -11,30 +12,31 @@ class PhaseTimers {
  public:
   class Scope {
    public:
-    Scope(PhaseTimers& t, std::string name) : t_(t), name_(std::move(name)), start_(clock::now()) {}
+    // The name must outlive the scope (a string literal): no allocation inside the time loop.
+    Scope(PhaseTimers& t, const char* name) : t_(t), name_(name), start_(clock::now()) {}
     ~Scope() { t_.add(name_, std::chrono::duration<double>(clock::now() - start_).count()); }
     Scope(const Scope&) = delete;
     Scope& operator=(const Scope&) = delete;
 
    private:
     PhaseTimers& t_;
-    std::string name_;
+    const char* name_;
     std::chrono::steady_clock::time_point start_;
   };
   using clock = std::chrono::steady_clock;
 
-  Scope scope(std::string name) { return Scope(*this, std::move(name)); }
-  void add(const std::string& name, double seconds) {
+  Scope scope(const char* name) { return Scope(*this, name); }
+  void add(std::string_view name, double seconds) {
     auto it = seconds_.find(name);
     if (it == seconds_.end()) {
-      order_.push_back(name);
-      seconds_[name] = seconds;
+      order_.emplace_back(name);
+      seconds_.emplace(std::string(name), seconds);
     } else {
       it->second += seconds;
     }
   }
   const std::vector<std::string>& names() const { return order_; }
-  double seconds(const std::string& name) const {
+  double seconds(std::string_view name) const {
     auto it = seconds_.find(name);
     return it == seconds_.end() ? 0.0 : it->second;
   }
@@ -46,7 +48,7 @@ class PhaseTimers {
 
  private:
   std::vector<std::string> order_;
-  std::map<std::string, double> seconds_;
+  std::map<std::string, double, std::less<>> seconds_;  // heterogeneous lookup: no temporary strings
 };
 
 }  // namespace detfrac

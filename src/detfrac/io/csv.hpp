@@ -11,6 +11,7 @@ class CsvTable {
  public:
   explicit CsvTable(std::vector<std::string> columns) : columns_(std::move(columns)) {}
   void add_row(const std::vector<double>& row);  // throws std::invalid_argument on a width mismatch
+  void reserve(std::size_t rows) { data_.reserve(rows * columns_.size()); }
   std::size_t rows() const { return data_.size() / std::max<std::size_t>(1, columns_.size()); }
   const std::vector<std::string>& columns() const { return columns_; }
   void write(const std::filesystem::path& path) const;

@@ -224,18 +224,22 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   std::vector<std::string> cols{"time_s"};
   for (const auto& name : probes.names()) cols.push_back(name);
   io::CsvTable probe_table(cols);
+  history.reserve(static_cast<std::size_t>(total_steps) + 2);
+  probe_table.reserve(static_cast<std::size_t>(total_steps) + 2);
   std::vector<double> peak(probes.size(), -std::numeric_limits<double>::infinity());
   std::vector<double> peak_time(probes.size(), 0.0);
   double imbalance_max_J = 0;  // energy_error_max = this / the largest energy of the run
+  std::vector<double> hist_row(7), row, vals;   // reused every step
   auto record = [&]() {
     auto t = timers.scope("output");
     const auto& e = sol.energies();
     // The balance is meaningless while nothing has moved; count it once the work is non-trivial.
     const double err = e.scale_J > 0 ? e.balance_error() : 0.0;
     imbalance_max_J = std::max(imbalance_max_J, std::abs(e.imbalance_J()));
-    history.add_row({sol.time_s(), e.kinetic_J, e.strain_energy_J, e.internal_work_J, e.external_work_J, e.damping_work_J, err});
-    std::vector<double> row{sol.time_s()};
-    const auto vals = probes.values(sol, *load);
+    hist_row = {sol.time_s(), e.kinetic_J, e.strain_energy_J, e.internal_work_J, e.external_work_J, e.damping_work_J, err};
+    history.add_row(hist_row);
+    probes.values(sol, *load, vals);
+    row.assign(1, sol.time_s());
     for (std::size_t k = 0; k < vals.size(); ++k) {
       row.push_back(vals[k]);
       if (vals[k] > peak[k]) {

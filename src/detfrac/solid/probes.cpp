@@ -42,7 +42,12 @@ std::vector<std::string> ProbeSet::names() const {
 
 std::vector<double> ProbeSet::values(const Solid& s, const load::WallPressure& load) const {
   std::vector<double> out;
-  out.reserve(probes_.size());
+  values(s, load, out);
+  return out;
+}
+
+void ProbeSet::values(const Solid& s, const load::WallPressure& load, std::vector<double>& out) const {
+  out.clear();
   const auto& x = s.position();
   const auto& X = s.reference();
   for (const auto& p : probes_) {
@@ -75,7 +80,6 @@ std::vector<double> ProbeSet::values(const Solid& s, const load::WallPressure& l
     }
     out.push_back(v);
   }
-  return out;
 }
 
 }  // namespace detfrac::solid

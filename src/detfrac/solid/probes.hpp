@@ -21,6 +21,8 @@ class ProbeSet {
            const std::vector<double>& volume, const meshfree::Support& sup);
   std::vector<std::string> names() const;
   std::vector<double> values(const Solid& s, const load::WallPressure& load) const;
+  // Same, into a caller's buffer (no allocation per step).
+  void values(const Solid& s, const load::WallPressure& load, std::vector<double>& out) const;
   std::size_t size() const { return probes_.size(); }
 
  private:
