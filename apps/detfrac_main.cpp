@@ -15,6 +15,7 @@
 #include "detfrac/core/log.hpp"
 #include "detfrac/core/timer.hpp"
 #include "detfrac/core/version.hpp"
+#include "detfrac/run/material_driver.hpp"
 #include "detfrac/run/pipeline.hpp"
 
 namespace {
@@ -51,6 +52,12 @@ int dispatch(int argc, char** argv) {
   bench->add_option("--steps", bench_steps, "Time steps")->check(CLI::Range(1, 10000000));
   bench->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
 
+  auto* mat = app.add_subcommand("material", "Drive one thermo-viscoplastic material point along the deck's [path]; writes "
+                                             "material.csv and material.png");
+  mat->add_option("case", case_path, "Case deck (TOML) with [material] and [path]")->required();
+  mat->add_option("--out", out_dir, "Output folder (default: out/<case.name>_material)");
+  mat->add_option("--set", sets, "Override a deck key: key.path=value")->take_all();
+
   auto* doc = app.add_subcommand("deck-doc", "Print the deck reference (docs/deck.md) generated from the parser's schema");
 
   try {
@@ -76,6 +83,10 @@ int dispatch(int argc, char** argv) {
   if (bench->parsed()) return run::run_bench(bench_nodes, bench_layers, bench_steps, omp_get_max_threads(), std::cout);
 
   auto loaded = deck::load_file(case_path, sets);
+  if (mat->parsed())
+    return run::run_material(loaded.value, loaded.resolved_toml,
+                             out_dir.empty() ? std::filesystem::path("out") / (loaded.value.meta.name + "_material")
+                                             : std::filesystem::path(out_dir));
   run::require_supported(loaded.value);
   if (check->parsed()) {
     std::cout << loaded.resolved_toml << "\n";

@@ -4,7 +4,8 @@ include(GoogleTest)
 
 add_executable(detfrac_unit_tests
   unit/test_units.cpp unit/test_deck.cpp unit/test_geometry.cpp unit/test_neighbours.cpp unit/test_io.cpp
-  unit/test_mls.cpp unit/test_load.cpp unit/test_viscoplastic.cpp)
+  unit/test_mls.cpp unit/test_load.cpp unit/test_viscoplastic.cpp
+  unit/test_material_driver.cpp)
 target_link_libraries(detfrac_unit_tests PRIVATE detfrac_lib GTest::gtest_main detfrac_warnings)
 target_compile_definitions(detfrac_unit_tests PRIVATE DETFRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(detfrac_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

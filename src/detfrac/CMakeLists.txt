@@ -7,7 +7,7 @@ add_library(detfrac_lib STATIC
   material/viscoplastic.cpp
   solid/solid.cpp solid/probes.cpp
   io/atomic_file.cpp io/vtu.cpp io/csv.cpp
-  run/pipeline.cpp run/report.cpp
+  run/pipeline.cpp run/report.cpp run/material_driver.cpp
   ${DETFRAC_VERSION_CPP})
 add_dependencies(detfrac_lib detfrac_version)
 set_source_files_properties(${DETFRAC_VERSION_CPP} PROPERTIES GENERATED TRUE)

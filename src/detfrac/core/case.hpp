@@ -11,6 +11,7 @@ enum class TubeEnds { clamped, free };
 enum class Basis { quadratic, linear };
 enum class MaterialModel { elastic, thermo_viscoplastic };
 enum class TemperatureDependence { none, seed };
+enum class PathMode { uniaxial_stress, uniaxial_strain, simple_shear };
 enum class LoadSource { none, static_pressure, step, cj_tz, gas, table };
 enum class FractureCriterion { max_principal, plastic_strain };
 enum class GasSolver { particles, finite_volume };
@@ -103,6 +104,12 @@ struct Case {
     double interval_s;
     std::vector<std::string> fields;
   } output{};
+
+  struct {
+    PathMode mode;
+    double strain_rate_1_s, end_strain;
+    std::int64_t steps;
+  } path{};  // `detfrac material`: the loading path of one material point
 
   std::vector<Probe> probes;
 };

@@ -292,6 +292,18 @@ std::vector<KeySpec> build_schema() {
     k.apply = [](Case& c, const Value& v) { c.output.fields = std::get<std::vector<std::string>>(v); };
     s.push_back(std::move(k));
   }
+  // [path]
+  s.push_back(enumeration("path.mode", {"uniaxial_stress", "uniaxial_strain", "simple_shear"}, "uniaxial_stress",
+                          "`detfrac material`: loading path of the material point (lateral stresses zero, lateral strains zero, or shear "
+                          "F = I + gamma e_x (x) e_y).",
+                          [](Case& c, int v) { c.path.mode = static_cast<PathMode>(v); }));
+  s.push_back(quantity("path.strain_rate", rate(), "\"1e3 1/s\"", positive(),
+                       "`detfrac material`: constant logarithmic strain rate along the loading axis (shear rate for simple_shear).",
+                       [](Case& c, double v) { c.path.strain_rate_1_s = v; }));
+  s.push_back(real("path.end_strain", "0.2", left_open(0.0, 2.0), "`detfrac material`: final logarithmic strain (shear gamma for simple_shear).",
+                   [](Case& c, double v) { c.path.end_strain = v; }));
+  s.push_back(integer("path.steps", "2000", closed(10, 1e8), "`detfrac material`: time steps along the path.",
+                      [](Case& c, std::int64_t v) { c.path.steps = v; }));
   // [provenance] is written into resolved.toml so a run can be traced; it is accepted and ignored on input
   // so that resolved.toml can be run again as it is.
   for (const char* key : {"provenance.version", "provenance.git_hash", "provenance.source"}) {

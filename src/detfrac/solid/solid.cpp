@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "detfrac/core/errors.hpp"
+#include "detfrac/material/from_case.hpp"
 
 namespace detfrac::solid {
 
@@ -40,24 +41,7 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   stab_c_ = c.meshfree.stabilisation * c.material.youngs_modulus_Pa / (ds * ds);
 
   if (c.material.model == MaterialModel::thermo_viscoplastic) {
-    material::ViscoplasticParams vp;
-    vp.E_Pa = c.material.youngs_modulus_Pa;
-    vp.nu = c.material.poisson_ratio;
-    vp.yield_stress_Pa = c.material.yield_stress_Pa;
-    vp.reference_plastic_strain = c.material.reference_plastic_strain;
-    vp.hardening_exponent = c.material.hardening_exponent;
-    vp.rate_sensitivity = c.material.rate_sensitivity;
-    vp.reference_strain_rate = c.material.reference_strain_rate_1_s;
-    vp.softening_delta = c.material.softening_delta;
-    vp.softening_kappa_K = c.material.softening_kappa_K;
-    vp.reference_temperature_K = c.material.reference_temperature_K;
-    vp.heat_capacity_J_per_kgK = c.material.heat_capacity_J_kgK;
-    vp.taylor_quinney = c.material.taylor_quinney;
-    vp.thermal_expansion_1_per_K = c.material.thermal_expansion_1_K;
-    vp.density_kg_m3 = c.material.density_kg_m3;
-    vp.seed_temperature_dependence = c.material.temperature_dependence == TemperatureDependence::seed;
-    vp.theta = c.material.theta;
-    vp_.emplace(vp);
+    vp_.emplace(material::viscoplastic_params(c));
     vp_state_.assign(n, vp_->initial_state());
     F_committed_.assign(n, Eigen::Matrix3d::Identity());
     energy_.hyperelastic = false;
