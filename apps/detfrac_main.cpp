@@ -1,14 +1,13 @@
 // detfrac_main.cpp — the `detfrac` command line (CLI11): run, check, deck-doc, --version.
 // Parses arguments and hands over to run/; exit codes follow DESIGN.md "Contracts":
 // 0 success, 2 invalid input, 3 numerical failure, 1 anything else.
+#include <fmt/format.h>
 #include <omp.h>
-
-#include <filesystem>
-#include <iostream>
+#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
+#include <filesystem>
+#include <iostream>
 
 #include "detfrac/core/deck.hpp"
 #include "detfrac/core/errors.hpp"
@@ -33,32 +32,41 @@ int dispatch(int argc, char** argv) {
   std::vector<std::string> sets;
   int threads = 0;
 
-  auto* run = app.add_subcommand("run", "Run a case: writes resolved.toml, summary.json, history.csv, probes.csv, "
-                                        "particles.pvd + VTU into the output folder");
+  auto* run = app.add_subcommand("run",
+                                 "Run a case: writes resolved.toml, summary.json, history.csv, probes.csv, "
+                                 "particles.pvd + VTU into the output folder");
   run->add_option("case", case_path, "Case deck (TOML)")->required();
   run->add_option("--out", out_dir, "Output folder (default: out/<case.name>)");
-  run->add_option("--set", sets, "Override a deck key: key.path=value (TOML value, or a bare string)")->take_all();
+  run->add_option("--set", sets, "Override a deck key: key.path=value (TOML value, or a bare string)")
+      ->take_all();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
 
-  auto* check = app.add_subcommand("check", "Validate a case and print the resolved deck and derived figures; writes nothing");
+  auto* check = app.add_subcommand(
+      "check", "Validate a case and print the resolved deck and derived figures; writes nothing");
   check->add_option("case", case_path, "Case deck (TOML)")->required();
   check->add_option("--set", sets, "Override a deck key: key.path=value")->take_all();
 
   std::int64_t bench_nodes = 140000;
   int bench_layers = 3, bench_steps = 200;
-  auto* bench = app.add_subcommand("bench", "Throughput of the explicit solid solver on an intact Chao tube; last line node_steps_per_s=<value>");
-  bench->add_option("--nodes", bench_nodes, "About this many particles")->check(CLI::Range(std::int64_t{1000}, std::int64_t{100000000}));
+  auto* bench = app.add_subcommand(
+      "bench",
+      "Throughput of the explicit solid solver on an intact Chao tube; last line node_steps_per_s=<value>");
+  bench->add_option("--nodes", bench_nodes, "About this many particles")
+      ->check(CLI::Range(std::int64_t{1000}, std::int64_t{100000000}));
   bench->add_option("--layers", bench_layers, "Layers through the wall")->check(CLI::Range(2, 16));
   bench->add_option("--steps", bench_steps, "Time steps")->check(CLI::Range(1, 10000000));
   bench->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
 
-  auto* mat = app.add_subcommand("material", "Drive one thermo-viscoplastic material point along the deck's [path]; writes "
-                                             "material.csv and material.png");
+  auto* mat =
+      app.add_subcommand("material",
+                         "Drive one thermo-viscoplastic material point along the deck's [path]; writes "
+                         "material.csv and material.png");
   mat->add_option("case", case_path, "Case deck (TOML) with [material] and [path]")->required();
   mat->add_option("--out", out_dir, "Output folder (default: out/<case.name>_material)");
   mat->add_option("--set", sets, "Override a deck key: key.path=value")->take_all();
 
-  auto* doc = app.add_subcommand("deck-doc", "Print the deck reference (docs/deck.md) generated from the parser's schema");
+  auto* doc = app.add_subcommand(
+      "deck-doc", "Print the deck reference (docs/deck.md) generated from the parser's schema");
 
   try {
     app.parse(argc, argv);
@@ -80,13 +88,15 @@ int dispatch(int argc, char** argv) {
   }
 
   if (threads > 0) omp_set_num_threads(threads);
-  if (bench->parsed()) return run::run_bench(bench_nodes, bench_layers, bench_steps, omp_get_max_threads(), std::cout);
+  if (bench->parsed())
+    return run::run_bench(bench_nodes, bench_layers, bench_steps, omp_get_max_threads(), std::cout);
 
   auto loaded = deck::load_file(case_path, sets);
   if (mat->parsed())
     return run::run_material(loaded.value, loaded.resolved_toml,
-                             out_dir.empty() ? std::filesystem::path("out") / (loaded.value.meta.name + "_material")
-                                             : std::filesystem::path(out_dir));
+                             out_dir.empty()
+                                 ? std::filesystem::path("out") / (loaded.value.meta.name + "_material")
+                                 : std::filesystem::path(out_dir));
   run::require_supported(loaded.value);
   if (check->parsed()) {
     std::cout << loaded.resolved_toml << "\n";
@@ -96,7 +106,8 @@ int dispatch(int argc, char** argv) {
     return kExitOk;
   }
   run::RunOptions opt;
-  opt.out_dir = out_dir.empty() ? std::filesystem::path("out") / loaded.value.meta.name : std::filesystem::path(out_dir);
+  opt.out_dir = out_dir.empty() ? std::filesystem::path("out") / loaded.value.meta.name
+                                : std::filesystem::path(out_dir);
   opt.threads = omp_get_max_threads();
   return run::run_case(loaded.value, loaded.resolved_toml, opt);
 }

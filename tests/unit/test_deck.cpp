@@ -45,8 +45,10 @@ TEST(Deck, DefaultsAreChaoTube) {
 }
 
 TEST(Deck, UnitsAndSiNumbers) {
-  const Case c = deck::load_text("[tube]\ninner_radius = \"0.75 in\"\nlength = 0.5\n[notch]\ntheta = \"90 deg\"\nz_center=\"25 cm\"\n",
-                                 "d.toml")
+  const Case c = deck::load_text(
+                     "[tube]\ninner_radius = \"0.75 in\"\nlength = 0.5\n[notch]\ntheta = \"90 "
+                     "deg\"\nz_center=\"25 cm\"\n",
+                     "d.toml")
                      .value;
   EXPECT_NEAR(c.tube.inner_radius_m, 0.01905, 1e-15);
   EXPECT_DOUBLE_EQ(c.tube.length_m, 0.5);
@@ -60,7 +62,8 @@ TEST(Deck, UnknownKeyWithSuggestionAndLine) {
 }
 
 TEST(Deck, WrongDimensionNamesExpectedUnit) {
-  expect_error("[tube]\nlength = \"3 MPa\"\n", {"deck.toml:2", "tube.length", "expected a length in m", "pressure"});
+  expect_error("[tube]\nlength = \"3 MPa\"\n",
+               {"deck.toml:2", "tube.length", "expected a length in m", "pressure"});
 }
 
 TEST(Deck, NonPositiveSizes) {
@@ -69,7 +72,9 @@ TEST(Deck, NonPositiveSizes) {
   expect_error("[notch]\nlength = \"0 mm\"\n", {"notch.length", "> 0 m"});
 }
 
-TEST(Deck, TooFewLayers) { expect_error("[particles]\nlayers = 1\n", {"deck.toml:2", "particles.layers", "[2, 16]"}); }
+TEST(Deck, TooFewLayers) {
+  expect_error("[particles]\nlayers = 1\n", {"deck.toml:2", "particles.layers", "[2, 16]"});
+}
 
 TEST(Deck, WrongTypes) {
   expect_error("[particles]\nlayers = 2.5\n", {"particles.layers", "integer"});
@@ -78,12 +83,14 @@ TEST(Deck, WrongTypes) {
 }
 
 TEST(Deck, UnknownEnumValue) {
-  expect_error("[load]\nsource = \"stepp\"\n", {"load.source", "none | static | step", "did you mean \"step\""});
+  expect_error("[load]\nsource = \"stepp\"\n",
+               {"load.source", "none | static | step", "did you mean \"step\""});
   expect_error("[output]\nfields = [\"stres\"]\n", {"output.fields", "did you mean \"stress\""});
 }
 
 TEST(Deck, NotchDeeperThanWall) {
-  expect_error("[notch]\ndepth = \"0.9 mm\"\n", {"deck.toml:2", "notch.depth", "deeper than the wall", "tube.wall_thickness"});
+  expect_error("[notch]\ndepth = \"0.9 mm\"\n",
+               {"deck.toml:2", "notch.depth", "deeper than the wall", "tube.wall_thickness"});
   EXPECT_EQ(error_of("[notch]\ndepth = \"0.89 mm\"\n"), "");  // a through-wall slot is allowed
 }
 
@@ -97,9 +104,12 @@ TEST(Deck, ProbesRequiredKeysAndRanges) {
   expect_error("[[probe]]\nz = \"1 m\"\n", {"probe[0].name", "required"});
   expect_error("[[probe]]\nname = \"a\"\nz = \"2 m\"\n", {"probe[0].z", "outside the tube"});
   expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\nr = \"5 mm\"\n", {"probe[0].r", "outside the wall"});
-  expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\n[[probe]]\nname = \"a\"\nz = \"0.2 m\"\n", {"used twice"});
-  expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\nquantity = \"hoop\"\n", {"probe[0].quantity", "hoop_strain"});
-  expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\nthetta = 1\n", {"probe[0].thetta", "did you mean 'theta'"});
+  expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\n[[probe]]\nname = \"a\"\nz = \"0.2 m\"\n",
+               {"used twice"});
+  expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\nquantity = \"hoop\"\n",
+               {"probe[0].quantity", "hoop_strain"});
+  expect_error("[[probe]]\nname = \"a\"\nz = \"0.1 m\"\nthetta = 1\n",
+               {"probe[0].thetta", "did you mean 'theta'"});
 }
 
 TEST(Deck, ProbeDefaults) {
@@ -114,11 +124,14 @@ TEST(Deck, AllProblemsReportedTogether) {
   EXPECT_NE(msg.find("2 problems"), std::string::npos) << msg;
 }
 
-TEST(Deck, SyntaxErrorNamesLine) { expect_error("[tube]\nlength = = 3\n", {"deck.toml:2"}); }
+TEST(Deck, SyntaxErrorNamesLine) {
+  expect_error("[tube]\nlength = = 3\n", {"deck.toml:2"});
+}
 
 TEST(DeckSet, ReachesTypedCaseWithSameValidation) {
-  const Case c = deck::load_text("", "d.toml", {"tube.length=\"0.2 m\"", "notch.z_center=0.1", "particles.layers=4",
-                                                "load.source=static", "notch.enabled=false"})
+  const Case c = deck::load_text("", "d.toml",
+                                 {"tube.length=\"0.2 m\"", "notch.z_center=0.1", "particles.layers=4",
+                                  "load.source=static", "notch.enabled=false"})
                      .value;
   EXPECT_DOUBLE_EQ(c.tube.length_m, 0.2);
   EXPECT_DOUBLE_EQ(c.notch.z_center_m, 0.1);
@@ -138,8 +151,9 @@ TEST(DeckSet, UnitsWithoutQuotesFallBackToString) {
 
 TEST(DeckSet, InlineProbeArray) {
   const Case c =
-      deck::load_text("[[probe]]\nname = \"old\"\nz = \"1 mm\"\n", "d.toml",
-                      {R"(probe=[{name="h", z="30 mm", theta="90 deg", quantity="hoop_strain"}, {name="u", z="0.1 m", quantity="radial_displacement"}])"})
+      deck::load_text(
+          "[[probe]]\nname = \"old\"\nz = \"1 mm\"\n", "d.toml",
+          {R"(probe=[{name="h", z="30 mm", theta="90 deg", quantity="hoop_strain"}, {name="u", z="0.1 m", quantity="radial_displacement"}])"})
           .value;
   ASSERT_EQ(c.probes.size(), 2u);
   EXPECT_EQ(c.probes[0].name, "h");
@@ -149,8 +163,9 @@ TEST(DeckSet, InlineProbeArray) {
 }
 
 TEST(DeckResolved, RoundTripGivesTheSameCase) {
-  const auto first = deck::load_text("[tube]\nlength = \"0.3 m\"\n[notch]\nz_center = \"150 mm\"\n[[probe]]\nname = \"h\"\nz = \"30 mm\"\n",
-                                     "d.toml", {"particles.spacing=\"1.2 mm\""});
+  const auto first = deck::load_text(
+      "[tube]\nlength = \"0.3 m\"\n[notch]\nz_center = \"150 mm\"\n[[probe]]\nname = \"h\"\nz = \"30 mm\"\n",
+      "d.toml", {"particles.spacing=\"1.2 mm\""});
   const auto second = deck::load_text(first.resolved_toml, "resolved.toml");
   const Case& a = first.value;
   const Case& b = second.value;
@@ -173,7 +188,8 @@ TEST(DeckResolved, RoundTripGivesTheSameCase) {
 TEST(DeckDoc, DocumentsEveryKey) {
   const std::string md = deck::markdown_reference();
   for (const auto& k : deck::schema()) EXPECT_NE(md.find("`" + k.path + "`"), std::string::npos) << k.path;
-  for (const auto& k : deck::probe_schema()) EXPECT_NE(md.find("`" + k.path + "`"), std::string::npos) << k.path;
+  for (const auto& k : deck::probe_schema())
+    EXPECT_NE(md.find("`" + k.path + "`"), std::string::npos) << k.path;
 }
 
 TEST(DeckDidYouMean, EditDistance) {

@@ -14,7 +14,9 @@ constexpr double kPi = std::numbers::pi;
 
 namespace {
 
-Case make_case(const std::vector<std::string>& sets) { return deck::load_text("", "test.toml", sets).value; }
+Case make_case(const std::vector<std::string>& sets) {
+  return deck::load_text("", "test.toml", sets).value;
+}
 
 double exact_volume(const Case& c) {
   const double ri = c.tube.inner_radius_m, ro = c.tube.outer_radius_m();
@@ -39,7 +41,8 @@ bool in_slot_independent(const Case& c, const Eigen::Vector3d& x) {
   const double r = std::hypot(x.x(), x.y());
   double dth = std::atan2(x.y(), x.x()) - c.notch.theta_rad;
   dth = std::remainder(dth, 2 * kPi);
-  return r > c.tube.outer_radius_m() - c.notch.depth_m && std::abs(dth) * c.tube.outer_radius_m() < 0.5 * c.notch.width_m &&
+  return r > c.tube.outer_radius_m() - c.notch.depth_m &&
+         std::abs(dth) * c.tube.outer_radius_m() < 0.5 * c.notch.width_m &&
          std::abs(x.z() - c.notch.z_center_m) < 0.5 * c.notch.length_m;
 }
 
@@ -78,13 +81,15 @@ TEST(Tube, ChaoNotchesVolumesAndAreas) {
 }
 
 TEST(Tube, MoreLayersJitterAndOffsetNotch) {
-  check_tube(make_case({"particles.layers=5", "particles.spacing=\"2 mm\"", "particles.jitter=0.3", "particles.seed=7",
-                        "notch.theta=\"33 deg\"", "notch.width=\"1.7 mm\"", "notch.z_center=\"300 mm\""}));
+  check_tube(make_case({"particles.layers=5", "particles.spacing=\"2 mm\"", "particles.jitter=0.3",
+                        "particles.seed=7", "notch.theta=\"33 deg\"", "notch.width=\"1.7 mm\"",
+                        "notch.z_center=\"300 mm\""}));
 }
 
 TEST(Tube, ThroughWallSlotRemovesInnerArea) {
-  const Case c = make_case({"notch.depth=\"0.89 mm\"", "notch.width=\"2.5 mm\"", "particles.spacing=\"1.5 mm\"", "tube.length=\"0.2 m\"",
-                            "notch.z_center=\"0.1 m\"", "notch.length=\"30 mm\""});
+  const Case c =
+      make_case({"notch.depth=\"0.89 mm\"", "notch.width=\"2.5 mm\"", "particles.spacing=\"1.5 mm\"",
+                 "tube.length=\"0.2 m\"", "notch.z_center=\"0.1 m\"", "notch.length=\"30 mm\""});
   check_tube(c);
   const auto t = geometry::build_tube(c);
   EXPECT_GT(t.slot_footprint_m2, 0.0);
@@ -111,7 +116,8 @@ TEST(Tube, SlotSegmentTest) {
   const double dth = 1.5e-3 / c.tube.mean_radius_m();
   // A link across the slot near the outer surface crosses it; one through the ligament below does not.
   EXPECT_TRUE(geometry::segment_crosses_slot(c, rm, -dth, z, rm, dth, z));
-  EXPECT_FALSE(geometry::segment_crosses_slot(c, c.tube.inner_radius_m + 0.1e-3, -dth, z, c.tube.inner_radius_m + 0.1e-3, dth, z));
+  EXPECT_FALSE(geometry::segment_crosses_slot(c, c.tube.inner_radius_m + 0.1e-3, -dth, z,
+                                              c.tube.inner_radius_m + 0.1e-3, dth, z));
   // Beyond the notch ends nothing is blocked.
   EXPECT_FALSE(geometry::segment_crosses_slot(c, rm, -dth, z + 0.03, rm, dth, z + 0.03));
 }

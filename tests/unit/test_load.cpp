@@ -23,15 +23,20 @@ TEST(CjTaylor, PublishedStateAt100kPa) {
 TEST(CjTaylor, ProfileIsContinuousAndSelfSimilar) {
   const load::CjTaylor cj{2373.8, 3.378e6, 1.1387, 100e3};
   const double t = 1e-3;
-  EXPECT_NEAR(cj.pressure_Pa(cj.U_m_s * t * (1 - 1e-9), t), cj.p_cj_Pa, 1e-3 * cj.p_cj_Pa);   // just behind the front
-  EXPECT_DOUBLE_EQ(cj.pressure_Pa(cj.U_m_s * t * 1.001, t), cj.p1_Pa);                       // ahead of it
-  EXPECT_NEAR(cj.pressure_Pa(cj.c3_m_s() * t * 1.000001, t), cj.p3_Pa(), 1e-4 * cj.p3_Pa());  // fan meets plateau
-  EXPECT_DOUBLE_EQ(cj.pressure_Pa(0.3, 1e-3), cj.pressure_Pa(0.6, 2e-3));                   // p depends on x/t only
+  EXPECT_NEAR(cj.pressure_Pa(cj.U_m_s * t * (1 - 1e-9), t), cj.p_cj_Pa,
+              1e-3 * cj.p_cj_Pa);                                       // just behind the front
+  EXPECT_DOUBLE_EQ(cj.pressure_Pa(cj.U_m_s * t * 1.001, t), cj.p1_Pa);  // ahead of it
+  EXPECT_NEAR(cj.pressure_Pa(cj.c3_m_s() * t * 1.000001, t), cj.p3_Pa(),
+              1e-4 * cj.p3_Pa());                                          // fan meets plateau
+  EXPECT_DOUBLE_EQ(cj.pressure_Pa(0.3, 1e-3), cj.pressure_Pa(0.6, 2e-3));  // p depends on x/t only
 }
 
 TEST(WallPressure, StepStaticAndCjTz) {
-  auto make = [](std::vector<std::string> sets) { return load::make_wall_pressure(deck::load_text("", "t.toml", sets).value); };
-  auto step = make({"load.source=\"step\"", "load.pressure=\"2 MPa\"", "load.speed=\"1000 m/s\"", "load.front_z0=\"0.1 m\""});
+  auto make = [](std::vector<std::string> sets) {
+    return load::make_wall_pressure(deck::load_text("", "t.toml", sets).value);
+  };
+  auto step = make({"load.source=\"step\"", "load.pressure=\"2 MPa\"", "load.speed=\"1000 m/s\"",
+                    "load.front_z0=\"0.1 m\""});
   EXPECT_EQ(step->pressure_Pa(0.15, 4.9e-5), 0.0);
   EXPECT_EQ(step->pressure_Pa(0.15, 5.1e-5), 2e6);
   auto ramp = make({"load.source=\"static\"", "load.pressure=\"1 MPa\"", "load.ramp=\"10 us\""});

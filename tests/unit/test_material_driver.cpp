@@ -15,9 +15,10 @@
 using namespace detfrac;
 
 TEST(MaterialDriver, UniaxialStressReachesTheRateBranchAndHeatsAdiabatically) {
-  const auto loaded = deck::load_text("", "t.toml",
-                                      {"material.model=\"thermo_viscoplastic\"", "path.mode=\"uniaxial_stress\"",
-                                       "path.strain_rate=\"1e3 1/s\"", "path.end_strain=0.2", "path.steps=4000"});
+  const auto loaded =
+      deck::load_text("", "t.toml",
+                      {"material.model=\"thermo_viscoplastic\"", "path.mode=\"uniaxial_stress\"",
+                       "path.strain_rate=\"1e3 1/s\"", "path.end_strain=0.2", "path.steps=4000"});
   const auto dir = std::filesystem::temp_directory_path() / "detfrac_material_test";
   ASSERT_EQ(run::run_material(loaded.value, loaded.resolved_toml, dir), 0);
   std::ifstream in(dir / "material.csv");
@@ -41,7 +42,8 @@ TEST(MaterialDriver, UniaxialStressReachesTheRateBranchAndHeatsAdiabatically) {
   const double g = s0 * std::pow(1 + eps / e0, N) * (1 - delta * (std::exp((T - T0) / kappa) - 1));
   EXPECT_NEAR(last[2] / (g * std::pow(eps_rate / rate0, 1 / m)), 1.0, 0.01);
   double work = 0;
-  for (std::size_t k = 1; k < rows.size(); ++k) work += 0.5 * (rows[k][2] + rows[k - 1][2]) * (rows[k][3] - rows[k - 1][3]);
+  for (std::size_t k = 1; k < rows.size(); ++k)
+    work += 0.5 * (rows[k][2] + rows[k - 1][2]) * (rows[k][3] - rows[k - 1][3]);
   EXPECT_NEAR((T - T0) / (0.9 * work / (2719.0 * 896.0)), 1.0, 0.01);
   std::filesystem::remove_all(dir);
 }

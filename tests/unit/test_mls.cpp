@@ -69,26 +69,30 @@ void check_reproduction(const std::vector<std::string>& sets, bool quadratic) {
 }  // namespace
 
 TEST(Mls, QuadraticBasisReproducesQuadraticsOnNotchedTube) {
-  check_reproduction({"tube.length=\"40 mm\"", "notch.z_center=\"20 mm\"", "notch.length=\"10 mm\"", "particles.spacing=\"1.5 mm\""},
+  check_reproduction({"tube.length=\"40 mm\"", "notch.z_center=\"20 mm\"", "notch.length=\"10 mm\"",
+                      "particles.spacing=\"1.5 mm\""},
                      true);
 }
 
 TEST(Mls, QuadraticBasisWithJitterAndFiveLayers) {
-  check_reproduction({"tube.length=\"30 mm\"", "notch.enabled=false", "particles.spacing=\"2 mm\"", "particles.layers=5",
-                      "particles.jitter=0.25"},
+  check_reproduction({"tube.length=\"30 mm\"", "notch.enabled=false", "particles.spacing=\"2 mm\"",
+                      "particles.layers=5", "particles.jitter=0.25"},
                      true);
 }
 
 TEST(Mls, LinearBasisReproducesLinearFields) {
-  check_reproduction({"tube.length=\"30 mm\"", "notch.enabled=false", "particles.spacing=\"2 mm\"", "meshfree.basis=\"linear\"",
-                      "meshfree.support_inplane=2.0", "meshfree.support_thickness=2.0"},
-                     false);
+  check_reproduction(
+      {"tube.length=\"30 mm\"", "notch.enabled=false", "particles.spacing=\"2 mm\"",
+       "meshfree.basis=\"linear\"", "meshfree.support_inplane=2.0", "meshfree.support_thickness=2.0"},
+      false);
 }
 
 TEST(Mls, TooSmallSupportIsAnInputErrorNamingTheParticle) {
-  const Case c = deck::load_text("", "t.toml", {"tube.length=\"20 mm\"", "notch.enabled=false", "particles.spacing=\"2 mm\"",
-                                                "meshfree.support_inplane=1.0", "meshfree.support_thickness=1.0"})
-                     .value;
+  const Case c =
+      deck::load_text("", "t.toml",
+                      {"tube.length=\"20 mm\"", "notch.enabled=false", "particles.spacing=\"2 mm\"",
+                       "meshfree.support_inplane=1.0", "meshfree.support_thickness=1.0"})
+          .value;
   PhaseTimers timers;
   try {
     run::build_setup(c, timers);

@@ -54,7 +54,9 @@ TEST(Units, CompoundUnits) {
   expect_q("1 g/cm^3", 1000.0, density());
 }
 
-TEST(Units, BareNumberIsDimensionless) { expect_q("0.33", 0.33, dimensionless()); }
+TEST(Units, BareNumberIsDimensionless) {
+  expect_q("0.33", 0.33, dimensionless());
+}
 
 TEST(Units, Errors) {
   EXPECT_THROW(parse_quantity("mm"), std::invalid_argument);

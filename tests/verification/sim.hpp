@@ -29,7 +29,8 @@ struct Sim {
     setup = run::build_setup(deck.value, timers);
     load = load::make_wall_pressure(deck.value);
     solid = std::make_unique<solid::Solid>(deck.value, setup.tube, setup.neighbours, setup.shapes, *load);
-    probes = std::make_unique<solid::ProbeSet>(deck.value, setup.tube.position_m, setup.cyl, setup.tube.volume_m3, setup.support);
+    probes = std::make_unique<solid::ProbeSet>(deck.value, setup.tube.position_m, setup.cyl,
+                                               setup.tube.volume_m3, setup.support);
     dt_crit = solid->critical_time_step();
     solid->set_time_step(deck.value.time.safety * dt_crit);
   }
@@ -46,7 +47,8 @@ struct Sim {
 };
 
 // Mean frequency from the upward zero crossings of (signal − mean) after t_from, by linear interpolation.
-inline double crossing_frequency(const std::vector<double>& t, const std::vector<double>& y, double t_from, double mean) {
+inline double crossing_frequency(const std::vector<double>& t, const std::vector<double>& y, double t_from,
+                                 double mean) {
   std::vector<double> up;
   for (std::size_t k = 1; k < t.size(); ++k) {
     if (t[k - 1] < t_from) continue;

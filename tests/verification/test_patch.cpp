@@ -13,8 +13,8 @@
 using namespace detfrac;
 
 TEST(Patch, UniaxialStretchStaysHomogeneous) {
-  test::Sim sim({"tube.length=\"40 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
-                 "time.end=\"1 s\"", "time.damping=\"3e5 1/s\"", "probe=[]"});
+  test::Sim sim({"tube.length=\"40 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false",
+                 "particles.spacing=\"1.5 mm\"", "time.end=\"1 s\"", "time.damping=\"3e5 1/s\"", "probe=[]"});
   const double E = 69e9, nu = 0.33, mu = E / (2 * (1 + nu)), lam = E * nu / ((1 + nu) * (1 - 2 * nu));
   const double b = 1.002;
   double a = 1.0;

@@ -48,11 +48,11 @@ double tang_peak(double L, double U, double p, double x_gauge, double t_end) {
 }
 
 double efg_peak(double L, double U, double p, double x_gauge, double t_end) {
-  test::Sim sim({"tube.length=" + std::to_string(L), "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
-                 "load.source=\"step\"", "load.pressure=" + std::to_string(p), "load.speed=" + std::to_string(U),
-                 "time.end=" + std::to_string(t_end),
-                 "probe=[{name=\"a\", z=" + std::to_string(x_gauge) + ", theta=\"45 deg\"}, {name=\"b\", z=" + std::to_string(x_gauge) +
-                     ", theta=\"225 deg\"}]"});
+  test::Sim sim({"tube.length=" + std::to_string(L), "tube.ends=\"clamped\"", "notch.enabled=false",
+                 "particles.spacing=\"1.5 mm\"", "load.source=\"step\"", "load.pressure=" + std::to_string(p),
+                 "load.speed=" + std::to_string(U), "time.end=" + std::to_string(t_end),
+                 "probe=[{name=\"a\", z=" + std::to_string(x_gauge) + ", theta=\"45 deg\"}, {name=\"b\", z=" +
+                     std::to_string(x_gauge) + ", theta=\"225 deg\"}]"});
   double peak = 0;
   sim.run([&](double, const std::vector<double>& v) { peak = std::max(peak, 0.5 * (v[0] + v[1])); });
   return peak;
@@ -71,7 +71,8 @@ TEST(Tang, EfgFollowsTangAtSuperAndSubcriticalSpeeds) {
   struct Case {
     double L, U, x, t_end;
   };
-  for (const Case c : {Case{0.25, 2374, 0.1, 100e-6}, Case{0.2, 1200, 0.1, 0.1 / 1200 + 40e-6}, Case{0.15, 600, 0.075, 0.075 / 600 + 40e-6}}) {
+  for (const Case c : {Case{0.25, 2374, 0.1, 100e-6}, Case{0.2, 1200, 0.1, 0.1 / 1200 + 40e-6},
+                       Case{0.15, 600, 0.075, 0.075 / 600 + 40e-6}}) {
     SCOPED_TRACE("U = " + std::to_string(c.U) + " m/s");
     const double tang = tang_peak(c.L, c.U, p, c.x, c.t_end);
     const double efg = efg_peak(c.L, c.U, p, c.x, c.t_end);

@@ -28,10 +28,11 @@ double lame_hoop_strain(double p, double r) {
 }  // namespace
 
 TEST(Static, LameHoopStrainOpenEnds) {
-  Sim sim({"tube.length=\"30 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
-           "load.source=\"static\"", "load.pressure=\"3.378 MPa\"", "load.ramp=\"40 us\"", "time.end=\"150 us\"",
-           "time.damping=\"3e5 1/s\"",
-           R"(probe=[{name="hoop", z="15 mm", theta="10 deg"}, {name="ur", z="15 mm", theta="100 deg", quantity="radial_displacement"}])"});
+  Sim sim(
+      {"tube.length=\"30 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
+       "load.source=\"static\"", "load.pressure=\"3.378 MPa\"", "load.ramp=\"40 us\"", "time.end=\"150 us\"",
+       "time.damping=\"3e5 1/s\"",
+       R"(probe=[{name="hoop", z="15 mm", theta="10 deg"}, {name="ur", z="15 mm", theta="100 deg", quantity="radial_displacement"}])"});
   std::vector<double> last;
   sim.run([&](double, const std::vector<double>& v) { last = v; });
   const double eps = lame_hoop_strain(3.378e6, kRm);
@@ -44,10 +45,11 @@ TEST(Static, LameHoopStrainOpenEnds) {
 TEST(Static, ViscoplasticTubeBelowYieldIsLame) {
   // σ̄ ≈ 77 MPa ≪ g = 275 MPa: the overstress law flows at ε̇0 (σ̄/g)^m ≈ 1e-58 1/s, so the hypoelastic
   // Jaumann response must give the elastic Lamé strain, and no heat.
-  Sim sim({"tube.length=\"30 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"2 mm\"",
-           "material.model=\"thermo_viscoplastic\"", "load.source=\"static\"", "load.pressure=\"3.378 MPa\"",
-           "load.ramp=\"40 us\"", "time.end=\"150 us\"", "time.damping=\"3e5 1/s\"",
-           R"(probe=[{name="hoop", z="15 mm", theta="10 deg"}, {name="T", z="15 mm", quantity="temperature"}, {name="ep", z="15 mm", quantity="plastic_strain"}])"});
+  Sim sim(
+      {"tube.length=\"30 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"2 mm\"",
+       "material.model=\"thermo_viscoplastic\"", "load.source=\"static\"", "load.pressure=\"3.378 MPa\"",
+       "load.ramp=\"40 us\"", "time.end=\"150 us\"", "time.damping=\"3e5 1/s\"",
+       R"(probe=[{name="hoop", z="15 mm", theta="10 deg"}, {name="T", z="15 mm", quantity="temperature"}, {name="ep", z="15 mm", quantity="plastic_strain"}])"});
   std::vector<double> last;
   sim.run([&](double, const std::vector<double>& v) { last = v; });
   const double eps = lame_hoop_strain(3.378e6, kRm);
@@ -76,8 +78,9 @@ TEST(Dynamic, BreathingFrequencyFreeShortTube) {
 }
 
 TEST(Dynamic, FreeVibrationConservesEnergyOver20000Steps) {
-  Sim sim({"tube.length=\"12 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
-           "initial.radial_velocity=\"2 m/s\"", "time.end=\"1 s\"", "probe=[]"});
+  Sim sim({"tube.length=\"12 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false",
+           "particles.spacing=\"1.5 mm\"", "initial.radial_velocity=\"2 m/s\"", "time.end=\"1 s\"",
+           "probe=[]"});
   double worst = 0;
   for (int k = 0; k < 20000; ++k) {
     sim.solid->step(sim.timers);
@@ -88,8 +91,8 @@ TEST(Dynamic, FreeVibrationConservesEnergyOver20000Steps) {
 }
 
 TEST(Dynamic, RandomVelocityStaysBoundedOver20000Steps) {
-  Sim sim({"tube.length=\"12 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
-           "time.end=\"1 s\"", "probe=[]"});
+  Sim sim({"tube.length=\"12 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false",
+           "particles.spacing=\"1.5 mm\"", "time.end=\"1 s\"", "probe=[]"});
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 0.1);
   std::vector<Eigen::Vector3d> v(sim.solid->size());
@@ -117,8 +120,9 @@ TEST(Dynamic, RandomVelocityStaysBoundedOver20000Steps) {
 
 TEST(Dynamic, MovingStepLoadAmplificationAndRing) {
   // Clamped 0.25 m tube; gauge 0.1 m from the loaded end, past the start-up transient of the clamped end.
-  Sim sim({"tube.length=\"0.25 m\"", "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
-           "load.source=\"step\"", "load.pressure=\"3.378 MPa\"", "load.speed=\"2374 m/s\"", "time.end=\"100 us\"",
+  Sim sim({"tube.length=\"0.25 m\"", "tube.ends=\"clamped\"", "notch.enabled=false",
+           "particles.spacing=\"1.5 mm\"", "load.source=\"step\"", "load.pressure=\"3.378 MPa\"",
+           "load.speed=\"2374 m/s\"", "time.end=\"100 us\"",
            R"(probe=[{name="h1", z="0.1 m", theta="45 deg"}, {name="h2", z="0.12 m", theta="200 deg"}])"});
   std::vector<double> t, h1, h2;
   sim.run([&](double ts, const std::vector<double>& v) {
@@ -127,7 +131,8 @@ TEST(Dynamic, MovingStepLoadAmplificationAndRing) {
     h2.push_back(v[1]);
   });
   const double eps_s = 3.378e6 * kRm / (kE * kH);
-  const double peak = 0.5 * (*std::max_element(h1.begin(), h1.end()) + *std::max_element(h2.begin(), h2.end()));
+  const double peak =
+      0.5 * (*std::max_element(h1.begin(), h1.end()) + *std::max_element(h2.begin(), h2.end()));
   EXPECT_NEAR(peak / eps_s, 2.0, 0.1) << "amplification";
   // Behind the front the hoop strain rings about ε_s.
   const double f = test::crossing_frequency(t, h1, 0.1 / 2374 + 5e-6, eps_s);
@@ -140,8 +145,9 @@ TEST(Dynamic, CjTaylorLoadAtTheNotchStation) {
   // A 0.2 m segment centred on the Chao notch station (1.975 m from the closed end): the gauge sees the CJ
   // front followed by the Taylor–Zel'dovich decay. Tang FD on the full geometry: Φ = 1.97 (reference_data.md
   // §4); the wall carries p − p1, so the static reference is (p_CJ − p1) R/(Eh).
-  Sim sim({"tube.length=\"0.2 m\"", "tube.ends=\"clamped\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
-           "load.source=\"cj_tz\"", "load.ignition_distance=\"1.875 m\"", "time.end=\"70 us\"",
+  Sim sim({"tube.length=\"0.2 m\"", "tube.ends=\"clamped\"", "notch.enabled=false",
+           "particles.spacing=\"1.5 mm\"", "load.source=\"cj_tz\"", "load.ignition_distance=\"1.875 m\"",
+           "time.end=\"70 us\"",
            R"(probe=[{name="h1", z="0.1 m", theta="45 deg"}, {name="h2", z="0.1 m", theta="225 deg"}])"});
   std::vector<double> h;
   sim.run([&](double, const std::vector<double>& v) { h.push_back(0.5 * (v[0] + v[1])); });

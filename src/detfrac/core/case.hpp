@@ -17,7 +17,13 @@ enum class FractureCriterion { max_principal, plastic_strain };
 enum class GasSolver { particles, finite_volume };
 enum class Reaction { cv_burn, arrhenius };
 enum class ProbeQuantity {
-  hoop_strain, axial_strain, radial_displacement, pressure, temperature, plastic_strain, effective_stress
+  hoop_strain,
+  axial_strain,
+  radial_displacement,
+  pressure,
+  temperature,
+  plastic_strain,
+  effective_stress
 };
 
 struct Probe {

@@ -1,6 +1,8 @@
 // deck.cpp — schema, parser and validator of the case deck (see deck.hpp). toml++ v3.
 #include "detfrac/core/deck.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -8,8 +10,6 @@
 #include <numbers>
 #include <set>
 #include <sstream>
-
-#include <fmt/format.h>
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
 
@@ -21,12 +21,24 @@ namespace {
 
 using units::Dimension;
 
-Range any() { return {}; }
-Range positive() { return {0.0, std::nullopt, true, false}; }
-Range non_negative() { return {0.0, std::nullopt, false, false}; }
-Range closed(double a, double b) { return {a, b, false, false}; }
-Range half_open(double a, double b) { return {a, b, false, true}; }
-Range left_open(double a, double b) { return {a, b, true, false}; }
+Range any() {
+  return {};
+}
+Range positive() {
+  return {0.0, std::nullopt, true, false};
+}
+Range non_negative() {
+  return {0.0, std::nullopt, false, false};
+}
+Range closed(double a, double b) {
+  return {a, b, false, false};
+}
+Range half_open(double a, double b) {
+  return {a, b, false, true};
+}
+Range left_open(double a, double b) {
+  return {a, b, true, false};
+}
 
 using Apply = std::function<void(Case&, const Value&)>;
 
@@ -43,7 +55,8 @@ KeySpec quantity(std::string path, Dimension dim, std::string def, Range range, 
   return k;
 }
 
-KeySpec real(std::string path, std::string def, Range range, std::string doc, std::function<void(Case&, double)> set) {
+KeySpec real(std::string path, std::string def, Range range, std::string doc,
+             std::function<void(Case&, double)> set) {
   KeySpec k = quantity(std::move(path), units::dimensionless(), std::move(def), range, std::move(doc), set);
   k.kind = Kind::real;
   return k;
@@ -88,7 +101,8 @@ KeySpec enumeration(std::string path, std::vector<std::string> choices, std::str
   return k;
 }
 
-KeySpec string(std::string path, std::string def, std::string doc, std::function<void(Case&, const std::string&)> set) {
+KeySpec string(std::string path, std::string def, std::string doc,
+               std::function<void(Case&, const std::string&)> set) {
   KeySpec k;
   k.path = std::move(path);
   k.kind = Kind::string;
@@ -98,57 +112,70 @@ KeySpec string(std::string path, std::string def, std::string doc, std::function
   return k;
 }
 
-const std::vector<std::string> kOutputFields = {"displacement", "velocity",        "stress",
-                                                "damage",       "temperature",     "plastic_strain",
+const std::vector<std::string> kOutputFields = {"displacement",     "velocity",    "stress",
+                                                "damage",           "temperature", "plastic_strain",
                                                 "effective_stress", "volume",      "layer"};
-const std::vector<std::string> kProbeQuantities = {"hoop_strain", "axial_strain", "radial_displacement", "pressure",
-                                                   "temperature", "plastic_strain", "effective_stress"};
+const std::vector<std::string> kProbeQuantities = {"hoop_strain",     "axial_strain", "radial_displacement",
+                                                   "pressure",        "temperature",  "plastic_strain",
+                                                   "effective_stress"};
 
 std::vector<KeySpec> build_schema() {
   using namespace units;
   std::vector<KeySpec> s;
   // [case]
-  s.push_back(string("case.name", "detfrac", "Case name: used for the default output folder `out/<name>` and in summary.json.",
+  s.push_back(string("case.name", "detfrac",
+                     "Case name: used for the default output folder `out/<name>` and in summary.json.",
                      [](Case& c, const std::string& v) { c.meta.name = v; }));
   s.push_back(string("case.description", "", "Free text describing the case.",
                      [](Case& c, const std::string& v) { c.meta.description = v; }));
   // [tube]
-  s.push_back(quantity("tube.inner_radius", length(), "\"19.75 mm\"", positive(), "Inner radius R_i of the tube (Chao: 19.75 mm).",
+  s.push_back(quantity("tube.inner_radius", length(), "\"19.75 mm\"", positive(),
+                       "Inner radius R_i of the tube (Chao: 19.75 mm).",
                        [](Case& c, double v) { c.tube.inner_radius_m = v; }));
-  s.push_back(quantity("tube.wall_thickness", length(), "\"0.89 mm\"", positive(), "Wall thickness h (Chao: 0.89 mm).",
+  s.push_back(quantity("tube.wall_thickness", length(), "\"0.89 mm\"", positive(),
+                       "Wall thickness h (Chao: 0.89 mm).",
                        [](Case& c, double v) { c.tube.wall_thickness_m = v; }));
   s.push_back(quantity("tube.length", length(), "\"914 mm\"", positive(),
                        "Length of the specimen tube; z runs from 0 (upstream, ignition side) to this length.",
                        [](Case& c, double v) { c.tube.length_m = v; }));
-  s.push_back(enumeration("tube.ends", {"clamped", "free"}, "clamped",
-                          "End condition of both end rings: `clamped` holds the end particles fixed, `free` leaves them free.",
-                          [](Case& c, int v) { c.tube.ends = static_cast<TubeEnds>(v); }));
+  s.push_back(enumeration(
+      "tube.ends", {"clamped", "free"}, "clamped",
+      "End condition of both end rings: `clamped` holds the end particles fixed, `free` leaves them free.",
+      [](Case& c, int v) { c.tube.ends = static_cast<TubeEnds>(v); }));
   // [notch]
   s.push_back(boolean("notch.enabled", "true", "Cut the axial surface notch; `false` gives an intact tube.",
                       [](Case& c, bool v) { c.notch.enabled = v; }));
-  s.push_back(quantity("notch.length", length(), "\"50.8 mm\"", positive(),
-                       "Axial length of the notch (Chao: 25.4, 50.8, 76.2 mm). Must be shorter than the tube.",
-                       [](Case& c, double v) { c.notch.length_m = v; }));
+  s.push_back(
+      quantity("notch.length", length(), "\"50.8 mm\"", positive(),
+               "Axial length of the notch (Chao: 25.4, 50.8, 76.2 mm). Must be shorter than the tube.",
+               [](Case& c, double v) { c.notch.length_m = v; }));
   s.push_back(quantity("notch.depth", length(), "\"0.6 mm\"", positive(),
-                       "Radial depth from the outer surface (Chao: 0.6 mm, leaving a 0.29 mm ligament). At most the wall thickness.",
+                       "Radial depth from the outer surface (Chao: 0.6 mm, leaving a 0.29 mm ligament). At "
+                       "most the wall thickness.",
                        [](Case& c, double v) { c.notch.depth_m = v; }));
   s.push_back(quantity("notch.width", length(), "\"0.3 mm\"", positive(),
-                       "Circumferential width of the slot, measured on the outer surface (not reported by Chao; 0.3 mm is a saw cut).",
+                       "Circumferential width of the slot, measured on the outer surface (not reported by "
+                       "Chao; 0.3 mm is a saw cut).",
                        [](Case& c, double v) { c.notch.width_m = v; }));
-  s.push_back(quantity("notch.z_center", length(), "\"457 mm\"", non_negative(),
-                       "Axial position of the notch centre, from the upstream end. The notch must lie inside the tube.",
-                       [](Case& c, double v) { c.notch.z_center_m = v; }));
-  s.push_back(quantity("notch.theta", angle(), "\"0 deg\"", any(), "Circumferential position of the notch centre line.",
+  s.push_back(quantity(
+      "notch.z_center", length(), "\"457 mm\"", non_negative(),
+      "Axial position of the notch centre, from the upstream end. The notch must lie inside the tube.",
+      [](Case& c, double v) { c.notch.z_center_m = v; }));
+  s.push_back(quantity("notch.theta", angle(), "\"0 deg\"", any(),
+                       "Circumferential position of the notch centre line.",
                        [](Case& c, double v) { c.notch.theta_rad = v; }));
   // [particles]
   s.push_back(integer("particles.layers", "3", closed(2, 16),
-                      "Particle layers through the wall (cell-centred, spacing h/layers). Use at least 3 for a quadratic basis.",
+                      "Particle layers through the wall (cell-centred, spacing h/layers). Use at least 3 for "
+                      "a quadratic basis.",
                       [](Case& c, std::int64_t v) { c.particles.layers = static_cast<int>(v); }));
   s.push_back(quantity("particles.spacing", length(), "\"0.9 mm\"", positive(),
-                       "Target in-plane spacing; rounded so a whole number of particles fits the mean circumference and the length.",
+                       "Target in-plane spacing; rounded so a whole number of particles fits the mean "
+                       "circumference and the length.",
                        [](Case& c, double v) { c.particles.spacing_m = v; }));
   s.push_back(real("particles.jitter", "0.0", closed(0.0, 0.3),
-                   "Random displacement of each particle from its lattice site, as a fraction of the local spacing in each of r, theta, z.",
+                   "Random displacement of each particle from its lattice site, as a fraction of the local "
+                   "spacing in each of r, theta, z.",
                    [](Case& c, double v) { c.particles.jitter = v; }));
   s.push_back(integer("particles.seed", "1", closed(0, 9.0e15), "Seed of the jitter's random numbers.",
                       [](Case& c, std::int64_t v) { c.particles.seed = v; }));
@@ -156,123 +183,163 @@ std::vector<KeySpec> build_schema() {
   s.push_back(enumeration("meshfree.basis", {"quadratic", "linear"}, "quadratic",
                           "MLS basis: quadratic (10 terms, the paper's) or linear (4 terms).",
                           [](Case& c, int v) { c.meshfree.basis = static_cast<Basis>(v); }));
-  s.push_back(real("meshfree.support_inplane", "2.5", closed(1.0, 6.0),
-                   "In-plane (circumferential and axial) support radius, in multiples of the in-plane spacing.",
-                   [](Case& c, double v) { c.meshfree.support_inplane = v; }));
+  s.push_back(
+      real("meshfree.support_inplane", "2.5", closed(1.0, 6.0),
+           "In-plane (circumferential and axial) support radius, in multiples of the in-plane spacing.",
+           [](Case& c, double v) { c.meshfree.support_inplane = v; }));
   s.push_back(real("meshfree.support_thickness", "2.5", closed(1.0, 6.0),
-                   "Through-wall support radius, in multiples of the layer spacing (efg_notes: use at least 2.5 with 3 layers).",
+                   "Through-wall support radius, in multiples of the layer spacing (efg_notes: use at least "
+                   "2.5 with 3 layers).",
                    [](Case& c, double v) { c.meshfree.support_thickness = v; }));
   s.push_back(real("meshfree.stabilisation", "1.0", closed(0.0, 10.0),
-                   "Coefficient G of the MLS-residual stabilisation of nodal integration, Pi = 1/2 G E/ds^2 sum_J V_J |u_J - u^h(X_J)|^2 "
+                   "Coefficient G of the MLS-residual stabilisation of nodal integration, Pi = 1/2 G E/ds^2 "
+                   "sum_J V_J |u_J - u^h(X_J)|^2 "
                    "(docs/theory.md); 0 switches it off.",
                    [](Case& c, double v) { c.meshfree.stabilisation = v; }));
   // [material]
-  s.push_back(enumeration("material.model", {"elastic", "thermo_viscoplastic"}, "elastic",
-                          "Constitutive law: `elastic` (hyperelastic) or `thermo_viscoplastic` (the paper's; issue 4).",
-                          [](Case& c, int v) { c.material.model = static_cast<MaterialModel>(v); }));
-  s.push_back(quantity("material.density", density(), "\"2719 kg/m^3\"", positive(), "Reference mass density rho_0 (Al 6061-T6: 2719 kg/m^3).",
+  s.push_back(enumeration(
+      "material.model", {"elastic", "thermo_viscoplastic"}, "elastic",
+      "Constitutive law: `elastic` (hyperelastic) or `thermo_viscoplastic` (the paper's; issue 4).",
+      [](Case& c, int v) { c.material.model = static_cast<MaterialModel>(v); }));
+  s.push_back(quantity("material.density", density(), "\"2719 kg/m^3\"", positive(),
+                       "Reference mass density rho_0 (Al 6061-T6: 2719 kg/m^3).",
                        [](Case& c, double v) { c.material.density_kg_m3 = v; }));
-  s.push_back(quantity("material.youngs_modulus", pressure(), "\"69 GPa\"", positive(), "Young's modulus E at the reference temperature.",
+  s.push_back(quantity("material.youngs_modulus", pressure(), "\"69 GPa\"", positive(),
+                       "Young's modulus E at the reference temperature.",
                        [](Case& c, double v) { c.material.youngs_modulus_Pa = v; }));
   s.push_back(real("material.poisson_ratio", "0.33", half_open(0.0, 0.5), "Poisson's ratio nu.",
                    [](Case& c, double v) { c.material.poisson_ratio = v; }));
   s.push_back(quantity("material.yield_stress", pressure(), "\"275 MPa\"", positive(),
                        "Initial yield stress sigma_0 (also the reference of `fracture.threshold_factor`).",
                        [](Case& c, double v) { c.material.yield_stress_Pa = v; }));
-  s.push_back(real("material.reference_plastic_strain", "0.001", positive(), "thermo_viscoplastic: eps_0 of the hardening law g = sigma_0 (1 + eps/eps_0)^N (...).",
+  s.push_back(real("material.reference_plastic_strain", "0.001", positive(),
+                   "thermo_viscoplastic: eps_0 of the hardening law g = sigma_0 (1 + eps/eps_0)^N (...).",
                    [](Case& c, double v) { c.material.reference_plastic_strain = v; }));
-  s.push_back(real("material.hardening_exponent", "0.07", closed(0.0, 1.0), "thermo_viscoplastic: hardening exponent N (the seed's 1/n).",
+  s.push_back(real("material.hardening_exponent", "0.07", closed(0.0, 1.0),
+                   "thermo_viscoplastic: hardening exponent N (the seed's 1/n).",
                    [](Case& c, double v) { c.material.hardening_exponent = v; }));
-  s.push_back(real("material.rate_sensitivity", "100", closed(1.0, 1000.0), "thermo_viscoplastic: rate exponent m of eps_dot = eps_dot_0 (sigma/g)^m (the seed's 1/m).",
-                   [](Case& c, double v) { c.material.rate_sensitivity = v; }));
-  s.push_back(quantity("material.reference_strain_rate", rate(), "\"1e-3 1/s\"", positive(), "thermo_viscoplastic: reference strain rate eps_dot_0.",
+  s.push_back(
+      real("material.rate_sensitivity", "100", closed(1.0, 1000.0),
+           "thermo_viscoplastic: rate exponent m of eps_dot = eps_dot_0 (sigma/g)^m (the seed's 1/m).",
+           [](Case& c, double v) { c.material.rate_sensitivity = v; }));
+  s.push_back(quantity("material.reference_strain_rate", rate(), "\"1e-3 1/s\"", positive(),
+                       "thermo_viscoplastic: reference strain rate eps_dot_0.",
                        [](Case& c, double v) { c.material.reference_strain_rate_1_s = v; }));
   s.push_back(real("material.softening_delta", "0.21", closed(0.0, 1.0),
-                   "thermo_viscoplastic: thermal softening delta in {1 - delta [exp((T - T0)/kappa) - 1]} (Johnson-Cook fit, methods.md 1.4).",
+                   "thermo_viscoplastic: thermal softening delta in {1 - delta [exp((T - T0)/kappa) - 1]} "
+                   "(Johnson-Cook fit, methods.md 1.4).",
                    [](Case& c, double v) { c.material.softening_delta = v; }));
-  s.push_back(quantity("material.softening_kappa", temperature(), "\"297 K\"", positive(), "thermo_viscoplastic: thermal softening kappa.",
+  s.push_back(quantity("material.softening_kappa", temperature(), "\"297 K\"", positive(),
+                       "thermo_viscoplastic: thermal softening kappa.",
                        [](Case& c, double v) { c.material.softening_kappa_K = v; }));
-  s.push_back(quantity("material.reference_temperature", temperature(), "\"295 K\"", positive(), "Initial and reference temperature T0.",
+  s.push_back(quantity("material.reference_temperature", temperature(), "\"295 K\"", positive(),
+                       "Initial and reference temperature T0.",
                        [](Case& c, double v) { c.material.reference_temperature_K = v; }));
-  s.push_back(quantity("material.heat_capacity", specific_heat(), "\"896 J/(kg K)\"", positive(), "thermo_viscoplastic: specific heat c_p.",
+  s.push_back(quantity("material.heat_capacity", specific_heat(), "\"896 J/(kg K)\"", positive(),
+                       "thermo_viscoplastic: specific heat c_p.",
                        [](Case& c, double v) { c.material.heat_capacity_J_kgK = v; }));
-  s.push_back(real("material.taylor_quinney", "0.9", closed(0.0, 1.0), "thermo_viscoplastic: fraction chi of plastic work turned into heat.",
+  s.push_back(real("material.taylor_quinney", "0.9", closed(0.0, 1.0),
+                   "thermo_viscoplastic: fraction chi of plastic work turned into heat.",
                    [](Case& c, double v) { c.material.taylor_quinney = v; }));
   s.push_back(quantity("material.thermal_expansion", inverse_temperature(), "\"2.2e-5 1/K\"", non_negative(),
                        "thermo_viscoplastic: linear thermal expansion alpha at T0.",
                        [](Case& c, double v) { c.material.thermal_expansion_1_K = v; }));
-  s.push_back(enumeration("material.temperature_dependence", {"none", "seed"}, "none",
-                          "thermo_viscoplastic: `none` keeps E, nu, sigma_0, alpha constant (softening through delta-kappa only); `seed` uses "
-                          "the seed's E(T), nu(T), sigma_0(T), alpha(T) (then set softening_delta = 0 so the two do not both soften).",
-                          [](Case& c, int v) { c.material.temperature_dependence = static_cast<TemperatureDependence>(v); }));
-  s.push_back(real("material.theta", "0.5", closed(0.0, 1.0), "thermo_viscoplastic: theta of the Peirce-Shih-Needleman rate tangent update.",
+  s.push_back(enumeration(
+      "material.temperature_dependence", {"none", "seed"}, "none",
+      "thermo_viscoplastic: `none` keeps E, nu, sigma_0, alpha constant (softening through delta-kappa "
+      "only); `seed` uses "
+      "the seed's E(T), nu(T), sigma_0(T), alpha(T) (then set softening_delta = 0 so the two do not both "
+      "soften).",
+      [](Case& c, int v) { c.material.temperature_dependence = static_cast<TemperatureDependence>(v); }));
+  s.push_back(real("material.theta", "0.5", closed(0.0, 1.0),
+                   "thermo_viscoplastic: theta of the Peirce-Shih-Needleman rate tangent update.",
                    [](Case& c, double v) { c.material.theta = v; }));
   // [load]
-  s.push_back(enumeration("load.source", {"none", "static", "step", "cj_tz", "gas", "table"}, "none",
-                          "Internal pressure p(z, t) on the inner surface: none; static (uniform, ramped); step (a front moving at "
-                          "`load.speed`); cj_tz (CJ front with Taylor-Zel'dovich expansion); gas (rigid-tube detonation run); "
-                          "table (CSV file).",
-                          [](Case& c, int v) { c.load.source = static_cast<LoadSource>(v); }));
-  s.push_back(quantity("load.pressure", pressure(), "\"3.378 MPa\"", non_negative(), "Amplitude of the `static` and `step` loads.",
+  s.push_back(enumeration(
+      "load.source", {"none", "static", "step", "cj_tz", "gas", "table"}, "none",
+      "Internal pressure p(z, t) on the inner surface: none; static (uniform, ramped); step (a front moving "
+      "at "
+      "`load.speed`); cj_tz (CJ front with Taylor-Zel'dovich expansion); gas (rigid-tube detonation run); "
+      "table (CSV file).",
+      [](Case& c, int v) { c.load.source = static_cast<LoadSource>(v); }));
+  s.push_back(quantity("load.pressure", pressure(), "\"3.378 MPa\"", non_negative(),
+                       "Amplitude of the `static` and `step` loads.",
                        [](Case& c, double v) { c.load.pressure_Pa = v; }));
-  s.push_back(quantity("load.ramp", time(), "\"0 s\"", non_negative(), "Rise time of the `static` load (linear ramp).",
+  s.push_back(quantity("load.ramp", time(), "\"0 s\"", non_negative(),
+                       "Rise time of the `static` load (linear ramp).",
                        [](Case& c, double v) { c.load.ramp_s = v; }));
   s.push_back(quantity("load.speed", speed(), "\"2374 m/s\"", positive(), "Front speed of the `step` load.",
                        [](Case& c, double v) { c.load.speed_m_s = v; }));
-  s.push_back(quantity("load.front_z0", length(), "\"0 m\"", any(), "Front position of the `step` load at t = 0 (z = front_z0 + speed t).",
+  s.push_back(quantity("load.front_z0", length(), "\"0 m\"", any(),
+                       "Front position of the `step` load at t = 0 (z = front_z0 + speed t).",
                        [](Case& c, double v) { c.load.front_z0_m = v; }));
-  s.push_back(quantity("load.cj_speed", speed(), "\"2373.8 m/s\"", positive(),
-                       "`cj_tz`: CJ detonation speed U_CJ (C2H4 + 3 O2 at 100 kPa, 295 K: 2373.8 m/s, reference_data.md 2).",
-                       [](Case& c, double v) { c.load.cj_speed_m_s = v; }));
-  s.push_back(quantity("load.cj_pressure", pressure(), "\"3.378 MPa\"", positive(), "`cj_tz`: CJ pressure p_CJ (absolute).",
+  s.push_back(quantity(
+      "load.cj_speed", speed(), "\"2373.8 m/s\"", positive(),
+      "`cj_tz`: CJ detonation speed U_CJ (C2H4 + 3 O2 at 100 kPa, 295 K: 2373.8 m/s, reference_data.md 2).",
+      [](Case& c, double v) { c.load.cj_speed_m_s = v; }));
+  s.push_back(quantity("load.cj_pressure", pressure(), "\"3.378 MPa\"", positive(),
+                       "`cj_tz`: CJ pressure p_CJ (absolute).",
                        [](Case& c, double v) { c.load.cj_pressure_Pa = v; }));
-  s.push_back(real("load.gamma", "1.1387", left_open(1.0, 3.0), "`cj_tz`: ratio of specific heats of the products (one-gamma fit, reference_data.md 2b).",
+  s.push_back(real("load.gamma", "1.1387", left_open(1.0, 3.0),
+                   "`cj_tz`: ratio of specific heats of the products (one-gamma fit, reference_data.md 2b).",
                    [](Case& c, double v) { c.load.gamma = v; }));
-  s.push_back(quantity("load.initial_pressure", pressure(), "\"100 kPa\"", positive(),
-                       "`cj_tz`: fill pressure p1 ahead of the front; the wall carries the overpressure p - p1.",
-                       [](Case& c, double v) { c.load.initial_pressure_Pa = v; }));
+  s.push_back(
+      quantity("load.initial_pressure", pressure(), "\"100 kPa\"", positive(),
+               "`cj_tz`: fill pressure p1 ahead of the front; the wall carries the overpressure p - p1.",
+               [](Case& c, double v) { c.load.initial_pressure_Pa = v; }));
   s.push_back(quantity("load.ignition_distance", length(), "\"1.52 m\"", non_negative(),
-                       "`cj_tz`: distance from the closed (ignition) end to the tube's upstream end (Chao: the 1.52 m driver). The front "
+                       "`cj_tz`: distance from the closed (ignition) end to the tube's upstream end (Chao: "
+                       "the 1.52 m driver). The front "
                        "reaches z = 0 at t = 0.",
                        [](Case& c, double v) { c.load.ignition_distance_m = v; }));
-  s.push_back(string("load.file", "", "`table`: CSV with header `z_m,t0,t1,...` (s) and one row per station `z, p(t0), p(t1), ...` (Pa).",
-                     [](Case& c, const std::string& v) { c.load.file = v; }));
+  s.push_back(string(
+      "load.file", "",
+      "`table`: CSV with header `z_m,t0,t1,...` (s) and one row per station `z, p(t0), p(t1), ...` (Pa).",
+      [](Case& c, const std::string& v) { c.load.file = v; }));
   // [initial]
-  s.push_back(quantity("initial.radial_velocity", speed(), "\"0 m/s\"", any(), "Uniform outward radial velocity given to every particle at t = 0.",
+  s.push_back(quantity("initial.radial_velocity", speed(), "\"0 m/s\"", any(),
+                       "Uniform outward radial velocity given to every particle at t = 0.",
                        [](Case& c, double v) { c.initial.radial_velocity_m_s = v; }));
   // [boundary]
-  s.push_back(quantity("boundary.downstream_velocity", speed(), "\"0 m/s\"", any(),
-                       "Axial velocity prescribed on the downstream end set (the upstream end held), for pull tests.",
-                       [](Case& c, double v) { c.boundary.downstream_velocity_m_s = v; }));
-  s.push_back(quantity("boundary.ramp", time(), "\"1 us\"", non_negative(), "Rise time of `boundary.downstream_velocity`.",
+  s.push_back(
+      quantity("boundary.downstream_velocity", speed(), "\"0 m/s\"", any(),
+               "Axial velocity prescribed on the downstream end set (the upstream end held), for pull tests.",
+               [](Case& c, double v) { c.boundary.downstream_velocity_m_s = v; }));
+  s.push_back(quantity("boundary.ramp", time(), "\"1 us\"", non_negative(),
+                       "Rise time of `boundary.downstream_velocity`.",
                        [](Case& c, double v) { c.boundary.ramp_s = v; }));
   // [time]
   s.push_back(quantity("time.end", time(), "\"0.4 ms\"", positive(), "Simulated end time.",
                        [](Case& c, double v) { c.time.end_s = v; }));
-  s.push_back(real("time.safety", "0.8", left_open(0.0, 1.0), "Fraction of the critical time step 2/omega_max used.",
+  s.push_back(real("time.safety", "0.8", left_open(0.0, 1.0),
+                   "Fraction of the critical time step 2/omega_max used.",
                    [](Case& c, double v) { c.time.safety = v; }));
-  s.push_back(quantity("time.damping", rate(), "\"0 1/s\"", non_negative(),
-                       "Mass-proportional damping coefficient (f = -damping m v), for reaching static states.",
-                       [](Case& c, double v) { c.time.damping_1_s = v; }));
+  s.push_back(
+      quantity("time.damping", rate(), "\"0 1/s\"", non_negative(),
+               "Mass-proportional damping coefficient (f = -damping m v), for reaching static states.",
+               [](Case& c, double v) { c.time.damping_1_s = v; }));
   // [fracture]
   s.push_back(boolean("fracture.enabled", "false", "Break links between particles (issue 6).",
                       [](Case& c, bool v) { c.fracture.enabled = v; }));
   s.push_back(enumeration("fracture.criterion", {"max_principal", "plastic_strain"}, "max_principal",
-                          "Link-breaking criterion: maximum principal stress (the paper's) or critical equivalent plastic strain.",
+                          "Link-breaking criterion: maximum principal stress (the paper's) or critical "
+                          "equivalent plastic strain.",
                           [](Case& c, int v) { c.fracture.criterion = static_cast<FractureCriterion>(v); }));
   s.push_back(real("fracture.threshold_factor", "3.0", positive(),
                    "Maximum-principal threshold in multiples of `material.yield_stress` (paper: 3).",
                    [](Case& c, double v) { c.fracture.threshold_factor = v; }));
   // [gas]
   s.push_back(enumeration("gas.solver", {"particles", "finite_volume"}, "particles",
-                          "Rigid-tube detonation solver: meshfree Lagrangian particles (the paper's) or MUSCL-Hancock finite volume.",
+                          "Rigid-tube detonation solver: meshfree Lagrangian particles (the paper's) or "
+                          "MUSCL-Hancock finite volume.",
                           [](Case& c, int v) { c.gas.solver = static_cast<GasSolver>(v); }));
   s.push_back(enumeration("gas.reaction", {"cv_burn", "arrhenius"}, "cv_burn",
                           "Reaction model: Mader constant-volume burn or one-step Arrhenius.",
                           [](Case& c, int v) { c.gas.reaction = static_cast<Reaction>(v); }));
-  s.push_back(quantity("gas.initial_pressure", pressure(), "\"100 kPa\"", closed(80e3, 180e3),
-                       "Initial pressure of the C2H4 + 3 O2 mixture (calibrated range of reference_data.md 2b).",
-                       [](Case& c, double v) { c.gas.initial_pressure_Pa = v; }));
+  s.push_back(
+      quantity("gas.initial_pressure", pressure(), "\"100 kPa\"", closed(80e3, 180e3),
+               "Initial pressure of the C2H4 + 3 O2 mixture (calibrated range of reference_data.md 2b).",
+               [](Case& c, double v) { c.gas.initial_pressure_Pa = v; }));
   s.push_back(quantity("gas.initial_temperature", temperature(), "\"295 K\"", closed(295.0, 300.0),
                        "Initial temperature of the mixture (calibrated range of reference_data.md 2b).",
                        [](Case& c, double v) { c.gas.initial_temperature_K = v; }));
@@ -280,7 +347,8 @@ std::vector<KeySpec> build_schema() {
                        "Length of the detonation tube upstream of the specimen (Chao: 1.52 m).",
                        [](Case& c, double v) { c.gas.driver_length_m = v; }));
   // [output]
-  s.push_back(quantity("output.interval", time(), "\"10 us\"", positive(), "Simulated time between particle snapshots (VTU).",
+  s.push_back(quantity("output.interval", time(), "\"10 us\"", positive(),
+                       "Simulated time between particle snapshots (VTU).",
                        [](Case& c, double v) { c.output.interval_s = v; }));
   {
     KeySpec k;
@@ -293,21 +361,26 @@ std::vector<KeySpec> build_schema() {
     s.push_back(std::move(k));
   }
   // [path]
-  s.push_back(enumeration("path.mode", {"uniaxial_stress", "uniaxial_strain", "simple_shear"}, "uniaxial_stress",
-                          "`detfrac material`: loading path of the material point (lateral stresses zero, lateral strains zero, or shear "
+  s.push_back(enumeration("path.mode", {"uniaxial_stress", "uniaxial_strain", "simple_shear"},
+                          "uniaxial_stress",
+                          "`detfrac material`: loading path of the material point (lateral stresses zero, "
+                          "lateral strains zero, or shear "
                           "F = I + gamma e_x (x) e_y).",
                           [](Case& c, int v) { c.path.mode = static_cast<PathMode>(v); }));
   s.push_back(quantity("path.strain_rate", rate(), "\"1e3 1/s\"", positive(),
-                       "`detfrac material`: constant logarithmic strain rate along the loading axis (shear rate for simple_shear).",
+                       "`detfrac material`: constant logarithmic strain rate along the loading axis (shear "
+                       "rate for simple_shear).",
                        [](Case& c, double v) { c.path.strain_rate_1_s = v; }));
-  s.push_back(real("path.end_strain", "0.2", left_open(0.0, 2.0), "`detfrac material`: final logarithmic strain (shear gamma for simple_shear).",
+  s.push_back(real("path.end_strain", "0.2", left_open(0.0, 2.0),
+                   "`detfrac material`: final logarithmic strain (shear gamma for simple_shear).",
                    [](Case& c, double v) { c.path.end_strain = v; }));
   s.push_back(integer("path.steps", "2000", closed(10, 1e8), "`detfrac material`: time steps along the path.",
                       [](Case& c, std::int64_t v) { c.path.steps = v; }));
   // [provenance] is written into resolved.toml so a run can be traced; it is accepted and ignored on input
   // so that resolved.toml can be run again as it is.
   for (const char* key : {"provenance.version", "provenance.git_hash", "provenance.source"}) {
-    s.push_back(string(key, "", "Written by detfrac into resolved.toml; ignored on input.", [](Case&, const std::string&) {}));
+    s.push_back(string(key, "", "Written by detfrac into resolved.toml; ignored on input.",
+                       [](Case&, const std::string&) {}));
   }
   return s;
 }
@@ -363,7 +436,8 @@ std::vector<KeySpec> build_probe_schema() {
     k.doc = "What is recorded.";
     auto ch = k.choices;
     s.push_back(probe_key(k, [ch](Probe& p, const Value& v) {
-      p.quantity = static_cast<ProbeQuantity>(std::find(ch.begin(), ch.end(), std::get<std::string>(v)) - ch.begin());
+      p.quantity =
+          static_cast<ProbeQuantity>(std::find(ch.begin(), ch.end(), std::get<std::string>(v)) - ch.begin());
     }));
   }
   return s;
@@ -392,7 +466,9 @@ struct Origin {
   std::string text;
 };
 
-std::string format_number(double v) { return fmt::format("{:.6g}", v); }
+std::string format_number(double v) {
+  return fmt::format("{:.6g}", v);
+}
 
 class Validator {
  public:
@@ -420,16 +496,18 @@ class Validator {
   }
 
   // Converts one node per its spec; returns nullopt (after recording an error) when it does not fit.
-  std::optional<Value> convert(const KeySpec& spec, const toml::node& n, const std::string& path, const Origin& where) {
+  std::optional<Value> convert(const KeySpec& spec, const toml::node& n, const std::string& path,
+                               const Origin& where) {
     switch (spec.kind) {
       case Kind::quantity:
       case Kind::real: {
         double v = 0.0;
         const std::string unit = units::si_unit(spec.dim);
         const std::string example =
-            spec.kind == Kind::quantity ? " (a number in " + unit + ", or a string with units such as " +
-                                              (spec.default_literal.empty() ? "\"1 " + unit + "\"" : spec.default_literal) + ")"
-                                        : " (a number)";
+            spec.kind == Kind::quantity
+                ? " (a number in " + unit + ", or a string with units such as " +
+                      (spec.default_literal.empty() ? "\"1 " + unit + "\"" : spec.default_literal) + ")"
+                : " (a number)";
         if (auto i = n.as_integer()) {
           v = static_cast<double>(i->get());
         } else if (auto f = n.as_floating_point()) {
@@ -438,8 +516,9 @@ class Validator {
           try {
             auto q = units::parse_quantity(s->get());
             if (!(q.dim == spec.dim) && !(q.dim == units::dimensionless())) {
-              error(where, path, fmt::format("expected a {} in {}, got \"{}\" which is a {}", units::describe(spec.dim), unit,
-                                             s->get(), units::describe(q.dim)));
+              error(where, path,
+                    fmt::format("expected a {} in {}, got \"{}\" which is a {}", units::describe(spec.dim),
+                                unit, s->get(), units::describe(q.dim)));
               return std::nullopt;
             }
             v = q.value_si;
@@ -457,7 +536,8 @@ class Validator {
         }
         if (!spec.range.contains(v)) {
           error(where, path,
-                fmt::format("{} {} is out of range; allowed: {}", format_number(v), spec.kind == Kind::quantity ? unit : "",
+                fmt::format("{} {} is out of range; allowed: {}", format_number(v),
+                            spec.kind == Kind::quantity ? unit : "",
                             spec.range.describe(spec.kind == Kind::quantity ? unit : "")));
           return std::nullopt;
         }
@@ -470,7 +550,8 @@ class Validator {
           return std::nullopt;
         }
         if (!spec.range.contains(static_cast<double>(i->get()))) {
-          error(where, path, fmt::format("{} is out of range; allowed: {}", i->get(), spec.range.describe("")));
+          error(where, path,
+                fmt::format("{} is out of range; allowed: {}", i->get(), spec.range.describe("")));
           return std::nullopt;
         }
         return Value{static_cast<std::int64_t>(i->get())};
@@ -489,7 +570,8 @@ class Validator {
           std::string got = s ? "\"" + s->get() + "\"" : "a value that is not a string";
           std::string msg = fmt::format("{} is not allowed; allowed: {}", got, join(spec.choices, " | "));
           if (s)
-            if (auto m = did_you_mean(s->get(), spec.choices)) msg += fmt::format(" (did you mean \"{}\"?)", *m);
+            if (auto m = did_you_mean(s->get(), spec.choices))
+              msg += fmt::format(" (did you mean \"{}\"?)", *m);
           error(where, path, msg);
           return std::nullopt;
         }
@@ -514,10 +596,12 @@ class Validator {
           auto s = e.as_string();
           if (!s || (!spec.choices.empty() &&
                      std::find(spec.choices.begin(), spec.choices.end(), s->get()) == spec.choices.end())) {
-            std::string msg = fmt::format("{} is not allowed; allowed: {}", s ? "\"" + s->get() + "\"" : "a non-string",
-                                          join(spec.choices, ", "));
+            std::string msg =
+                fmt::format("{} is not allowed; allowed: {}", s ? "\"" + s->get() + "\"" : "a non-string",
+                            join(spec.choices, ", "));
             if (s)
-              if (auto m = did_you_mean(s->get(), spec.choices)) msg += fmt::format(" (did you mean \"{}\"?)", *m);
+              if (auto m = did_you_mean(s->get(), spec.choices))
+                msg += fmt::format(" (did you mean \"{}\"?)", *m);
             error(where, path, msg);
             return std::nullopt;
           }
@@ -538,7 +622,8 @@ class Validator {
 std::pair<std::vector<std::string>, toml::table> parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError(fmt::format("--set {}: expected key.path=value (e.g. --set tube.length=\"0.2 m\")", text));
+    throw InputError(
+        fmt::format("--set {}: expected key.path=value (e.g. --set tube.length=\"0.2 m\")", text));
   std::string key = text.substr(0, eq);
   std::string value = text.substr(eq + 1);
   while (!key.empty() && key.back() == ' ') key.pop_back();
@@ -587,7 +672,9 @@ std::string literal_of(const toml::node& n) {
   return s;
 }
 
-std::string section_of(const std::string& path) { return path.substr(0, path.find('.')); }
+std::string section_of(const std::string& path) {
+  return path.substr(0, path.find('.'));
+}
 
 void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& where) {
   auto at = [&](const std::string& key) {
@@ -598,39 +685,49 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
   if (c.notch.enabled) {
     if (c.notch.depth_m > c.tube.wall_thickness_m * (1 + 1e-12))
       v.error(at("notch.depth"), "notch.depth",
-              fmt::format("the notch ({} m) is deeper than the wall (tube.wall_thickness = {} m); allowed: 0 < depth <= wall",
+              fmt::format("the notch ({} m) is deeper than the wall (tube.wall_thickness = {} m); allowed: 0 "
+                          "< depth <= wall",
                           format_number(c.notch.depth_m), format_number(c.tube.wall_thickness_m)));
     if (c.notch.length_m >= L)
       v.error(at("notch.length"), "notch.length",
-              fmt::format("the notch ({} m) must be shorter than the tube (tube.length = {} m)", format_number(c.notch.length_m),
-                          format_number(L)));
-    else if (c.notch.z_center_m - 0.5 * c.notch.length_m < 0 || c.notch.z_center_m + 0.5 * c.notch.length_m > L)
+              fmt::format("the notch ({} m) must be shorter than the tube (tube.length = {} m)",
+                          format_number(c.notch.length_m), format_number(L)));
+    else if (c.notch.z_center_m - 0.5 * c.notch.length_m < 0 ||
+             c.notch.z_center_m + 0.5 * c.notch.length_m > L)
       v.error(at("notch.z_center"), "notch.z_center",
-              fmt::format("the notch [{}, {}] m runs past the tube ends [0, {}] m; allowed: {} <= z_center <= {} m",
-                          format_number(c.notch.z_center_m - 0.5 * c.notch.length_m),
-                          format_number(c.notch.z_center_m + 0.5 * c.notch.length_m), format_number(L),
-                          format_number(0.5 * c.notch.length_m), format_number(L - 0.5 * c.notch.length_m)));
+              fmt::format(
+                  "the notch [{}, {}] m runs past the tube ends [0, {}] m; allowed: {} <= z_center <= {} m",
+                  format_number(c.notch.z_center_m - 0.5 * c.notch.length_m),
+                  format_number(c.notch.z_center_m + 0.5 * c.notch.length_m), format_number(L),
+                  format_number(0.5 * c.notch.length_m), format_number(L - 0.5 * c.notch.length_m)));
     if (c.notch.width_m >= std::numbers::pi * c.tube.outer_radius_m())
       v.error(at("notch.width"), "notch.width", "the notch is wider than half the outer circumference");
   }
   const double circumference = 2 * std::numbers::pi * c.tube.mean_radius_m();
   if (c.particles.spacing_m > circumference / 8 || c.particles.spacing_m > L / 4)
-    v.error(at("particles.spacing"), "particles.spacing",
-            fmt::format("{} m leaves fewer than 8 particles around or 4 along the tube; allowed: <= {} m",
-                        format_number(c.particles.spacing_m), format_number(std::min(circumference / 8, L / 4))));
+    v.error(
+        at("particles.spacing"), "particles.spacing",
+        fmt::format("{} m leaves fewer than 8 particles around or 4 along the tube; allowed: <= {} m",
+                    format_number(c.particles.spacing_m), format_number(std::min(circumference / 8, L / 4))));
   std::set<std::string> names;
   for (std::size_t i = 0; i < c.probes.size(); ++i) {
     auto& p = c.probes[i];
     const std::string key = fmt::format("probe[{}]", i);
     if (p.r_m == 0.0) p.r_m = c.tube.mean_radius_m();
-    if (!names.insert(p.name).second) v.error(at(key), key + ".name", fmt::format("probe name \"{}\" is used twice", p.name));
-    if (p.name.empty() || !std::all_of(p.name.begin(), p.name.end(), [](char ch) { return std::isalnum((unsigned char)ch) || ch == '_'; }))
-      v.error(at(key), key + ".name", fmt::format("\"{}\" must be non-empty and use only letters, digits and _", p.name));
-    if (p.z_m > L) v.error(at(key), key + ".z", fmt::format("{} m is outside the tube; allowed: [0, {}] m", format_number(p.z_m), format_number(L)));
+    if (!names.insert(p.name).second)
+      v.error(at(key), key + ".name", fmt::format("probe name \"{}\" is used twice", p.name));
+    if (p.name.empty() || !std::all_of(p.name.begin(), p.name.end(),
+                                       [](char ch) { return std::isalnum((unsigned char)ch) || ch == '_'; }))
+      v.error(at(key), key + ".name",
+              fmt::format("\"{}\" must be non-empty and use only letters, digits and _", p.name));
+    if (p.z_m > L)
+      v.error(at(key), key + ".z",
+              fmt::format("{} m is outside the tube; allowed: [0, {}] m", format_number(p.z_m),
+                          format_number(L)));
     if (p.r_m < c.tube.inner_radius_m || p.r_m > c.tube.outer_radius_m())
       v.error(at(key), key + ".r",
-              fmt::format("{} m is outside the wall; allowed: [{}, {}] m", format_number(p.r_m), format_number(c.tube.inner_radius_m),
-                          format_number(c.tube.outer_radius_m())));
+              fmt::format("{} m is outside the wall; allowed: [{}, {}] m", format_number(p.r_m),
+                          format_number(c.tube.inner_radius_m), format_number(c.tube.outer_radius_m())));
   }
 }
 
@@ -669,7 +766,8 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
     const std::string name(k.str());
     if (name == "probe") continue;
     if (!sections.count(name)) {
-      std::string msg = "unknown section; allowed: " + join(std::vector<std::string>(sections.begin(), sections.end()), ", ") + ", probe";
+      std::string msg = "unknown section; allowed: " +
+                        join(std::vector<std::string>(sections.begin(), sections.end()), ", ") + ", probe";
       std::vector<std::string> cand(sections.begin(), sections.end());
       cand.push_back("probe");
       if (auto m = did_you_mean(name, cand)) msg += fmt::format(" (did you mean '{}'?)", *m);
@@ -687,8 +785,10 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
         std::vector<std::string> in_section;
         for (const auto& p : all_paths)
           if (section_of(p) == name) in_section.push_back(p.substr(name.size() + 1));
-        if (auto m = did_you_mean(std::string(k2.str()), in_section)) msg += fmt::format("; did you mean '{}.{}'?", name, *m);
-        else if (auto m2 = did_you_mean(path, all_paths)) msg += fmt::format("; did you mean '{}'?", *m2);
+        if (auto m = did_you_mean(std::string(k2.str()), in_section))
+          msg += fmt::format("; did you mean '{}.{}'?", name, *m);
+        else if (auto m2 = did_you_mean(path, all_paths))
+          msg += fmt::format("; did you mean '{}'?", *m2);
         msg += "; keys of [" + name + "]: " + join(in_section, ", ");
         v.error(origin(node2, path), path, msg);
       }
@@ -718,7 +818,8 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
   if (const toml::node* pn = root.get("probe")) {
     const toml::array* arr = pn->as_array();
     if (!arr || (!arr->empty() && !arr->is_array_of_tables())) {
-      v.error(origin(*pn, "probe"), "probe", "must be an array of tables ([[probe]] blocks, or --set probe=[{name=..., z=...}])");
+      v.error(origin(*pn, "probe"), "probe",
+              "must be an array of tables ([[probe]] blocks, or --set probe=[{name=..., z=...}])");
     } else {
       for (std::size_t i = 0; i < arr->size(); ++i) {
         const toml::table& t = *arr->get(i)->as_table();
@@ -760,15 +861,16 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
 
   if (v.errors.empty()) cross_check(c, v, where);
   if (!v.errors.empty()) {
-    std::string msg = fmt::format("invalid case deck {} ({} problem{}):", source, v.errors.size(), v.errors.size() == 1 ? "" : "s");
+    std::string msg = fmt::format("invalid case deck {} ({} problem{}):", source, v.errors.size(),
+                                  v.errors.size() == 1 ? "" : "s");
     for (const auto& e : v.errors) msg += "\n  " + e;
     throw InputError(msg);
   }
 
   // resolved.toml: every key in schema order, with the SI value beside each quantity.
   std::ostringstream out;
-  out << "# resolved.toml — every input of this run, defaults included (detfrac " << version() << ", " << git_hash()
-      << ").\n# Run it again with: detfrac run resolved.toml\n";
+  out << "# resolved.toml — every input of this run, defaults included (detfrac " << version() << ", "
+      << git_hash() << ").\n# Run it again with: detfrac run resolved.toml\n";
   std::string current;
   for (const auto& k : keys) {
     const std::string sec = section_of(k.path);
@@ -781,7 +883,8 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
     // Every quantity carries its SI value as a comment (scripts read it: scripts/plots/report.py).
     const bool is_default = where.count(k.path) == 0;
     if (k.kind == Kind::quantity)
-      out << "  # " << format_number(si_value.at(k.path)) << " " << units::si_unit(k.dim) << (is_default ? ", default" : "");
+      out << "  # " << format_number(si_value.at(k.path)) << " " << units::si_unit(k.dim)
+          << (is_default ? ", default" : "");
     else if (is_default)
       out << "  # default";
     out << "\n";
@@ -793,7 +896,8 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
     for (const auto& [key, lit] : probe_literals[i]) has_r = has_r || key == "r";
     if (!has_r) out << "r = " << format_number(c.probes[i].r_m) << "  # mean wall radius, m\n";
   }
-  out << "\n[provenance]\nversion = \"" << version() << "\"\ngit_hash = \"" << git_hash() << "\"\nsource = " << literal_of(toml::value<std::string>(source)) << "\n";
+  out << "\n[provenance]\nversion = \"" << version() << "\"\ngit_hash = \"" << git_hash()
+      << "\"\nsource = " << literal_of(toml::value<std::string>(source)) << "\n";
   return Loaded{std::move(c), out.str()};
 }
 
@@ -810,7 +914,8 @@ std::string Range::describe(const std::string& unit) const {
   if (!lo && !hi) return "any";
   if (lo && !hi) return fmt::format("{} {}{}", lo_open ? ">" : ">=", format_number(*lo), u);
   if (!lo && hi) return fmt::format("{} {}{}", hi_open ? "<" : "<=", format_number(*hi), u);
-  return fmt::format("{}{}, {}{}{}", lo_open ? "(" : "[", format_number(*lo), format_number(*hi), hi_open ? ")" : "]", u);
+  return fmt::format("{}{}, {}{}{}", lo_open ? "(" : "[", format_number(*lo), format_number(*hi),
+                     hi_open ? ")" : "]", u);
 }
 
 const std::vector<KeySpec>& schema() {
@@ -836,20 +941,22 @@ std::optional<std::string> did_you_mean(std::string_view word, const std::vector
   return best;
 }
 
-Loaded load_text(std::string_view toml_text, const std::string& source_name, const std::vector<std::string>& overrides) {
+Loaded load_text(std::string_view toml_text, const std::string& source_name,
+                 const std::vector<std::string>& overrides) {
   toml::table root;
   try {
     root = toml::parse(toml_text, source_name);
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("invalid case deck {}:{}:{}: {}", source_name, e.source().begin.line, e.source().begin.column,
-                                 std::string(e.description())));
+    throw InputError(fmt::format("invalid case deck {}:{}:{}: {}", source_name, e.source().begin.line,
+                                 e.source().begin.column, std::string(e.description())));
   }
   return load_table(std::move(root), source_name, overrides);
 }
 
 Loaded load_file(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("cannot read case deck '{}': no such file or not readable", file.string()));
+  if (!in)
+    throw InputError(fmt::format("cannot read case deck '{}': no such file or not readable", file.string()));
   std::stringstream ss;
   ss << in.rdbuf();
   return load_text(ss.str(), file.string(), overrides);
@@ -858,35 +965,53 @@ Loaded load_file(const std::filesystem::path& file, const std::vector<std::strin
 std::string markdown_reference() {
   std::ostringstream o;
   o << "# Case deck reference\n\n"
-       "<!-- generated by `detfrac deck-doc` from the schema in src/detfrac/core/deck.cpp; do not edit by hand. "
+       "<!-- generated by `detfrac deck-doc` from the schema in src/detfrac/core/deck.cpp; do not edit by "
+       "hand. "
        "The test `deck_doc_in_sync` fails when this file and the parser differ. -->\n\n"
-       "A case is a TOML file. Quantities are SI numbers or strings with units (`\"19.75 mm\"`, `\"275 MPa\"`, "
-       "`\"0.4 ms\"`, `\"30 deg\"`, `\"2719 kg/m^3\"`, `\"896 J/(kg K)\"`); units combine with `*`, `/`, spaces, `^n` and "
-       "parentheses, with the prefixes T G M k c m u n p. Temperatures are absolute (K). Unknown keys are errors. "
-       "Any key can be overridden on the command line with `--set key.path=value` (the value is read as a TOML value, "
+       "A case is a TOML file. Quantities are SI numbers or strings with units (`\"19.75 mm\"`, `\"275 "
+       "MPa\"`, "
+       "`\"0.4 ms\"`, `\"30 deg\"`, `\"2719 kg/m^3\"`, `\"896 J/(kg K)\"`); units combine with `*`, `/`, "
+       "spaces, `^n` and "
+       "parentheses, with the prefixes T G M k c m u n p. Temperatures are absolute (K). Unknown keys are "
+       "errors. "
+       "Any key can be overridden on the command line with `--set key.path=value` (the value is read as a "
+       "TOML value, "
        "or as a bare string when it is not one), with the same validation.\n";
   std::string current;
   auto kind_text = [](const KeySpec& k) -> std::string {
     switch (k.kind) {
-      case Kind::quantity: return units::describe(k.dim) + " (" + units::si_unit(k.dim) + ")";
-      case Kind::real: return "number";
-      case Kind::integer: return "integer";
-      case Kind::boolean: return "boolean";
-      case Kind::enumeration: return "string";
-      case Kind::string: return "string";
-      case Kind::string_list: return "array of strings";
+      case Kind::quantity:
+        return units::describe(k.dim) + " (" + units::si_unit(k.dim) + ")";
+      case Kind::real:
+        return "number";
+      case Kind::integer:
+        return "integer";
+      case Kind::boolean:
+        return "boolean";
+      case Kind::enumeration:
+        return "string";
+      case Kind::string:
+        return "string";
+      case Kind::string_list:
+        return "array of strings";
     }
     return "";
   };
   auto allowed_text = [](const KeySpec& k) -> std::string {
     switch (k.kind) {
-      case Kind::quantity: return k.range.describe(units::si_unit(k.dim));
+      case Kind::quantity:
+        return k.range.describe(units::si_unit(k.dim));
       case Kind::real:
-      case Kind::integer: return k.range.describe("");
-      case Kind::boolean: return "true, false";
-      case Kind::enumeration: return "`" + join(k.choices, "`, `") + "`";
-      case Kind::string: return "any";
-      case Kind::string_list: return "any of `" + join(k.choices, "`, `") + "`";
+      case Kind::integer:
+        return k.range.describe("");
+      case Kind::boolean:
+        return "true, false";
+      case Kind::enumeration:
+        return "`" + join(k.choices, "`, `") + "`";
+      case Kind::string:
+        return "any";
+      case Kind::string_list:
+        return "any of `" + join(k.choices, "`, `") + "`";
     }
     return "";
   };
@@ -898,20 +1023,27 @@ std::string markdown_reference() {
   for (const auto& k : schema()) {
     const std::string sec = section_of(k.path);
     if (sec != current) {
-      o << "\n## [" << sec << "]\n\n| key | kind (SI unit) | default | allowed | meaning |\n|---|---|---|---|---|\n";
+      o << "\n## [" << sec
+        << "]\n\n| key | kind (SI unit) | default | allowed | meaning |\n|---|---|---|---|---|\n";
       current = sec;
     }
-    o << "| `" << k.path << "` | " << kind_text(k) << " | `" << esc(k.default_literal.empty() ? "\"\"" : k.default_literal) << "` | "
-      << esc(allowed_text(k)) << " | " << esc(k.doc) << " |\n";
+    o << "| `" << k.path << "` | " << kind_text(k) << " | `"
+      << esc(k.default_literal.empty() ? "\"\"" : k.default_literal) << "` | " << esc(allowed_text(k))
+      << " | " << esc(k.doc) << " |\n";
   }
-  o << "\n## [[probe]] (any number of blocks)\n\nEach block records one quantity at one point every step into `probes.csv` "
-       "(column `time_s`, then one column per probe name).\n\n| key | kind (SI unit) | default | allowed | meaning |\n"
+  o << "\n## [[probe]] (any number of blocks)\n\nEach block records one quantity at one point every step "
+       "into `probes.csv` "
+       "(column `time_s`, then one column per probe name).\n\n| key | kind (SI unit) | default | allowed | "
+       "meaning |\n"
        "|---|---|---|---|---|\n";
   for (const auto& k : probe_schema())
-    o << "| `" << k.path << "` | " << kind_text(k) << " | " << (k.default_literal.empty() ? std::string("required") : fmt::format("`{}`", esc(k.default_literal)))
+    o << "| `" << k.path << "` | " << kind_text(k) << " | "
+      << (k.default_literal.empty() ? std::string("required") : fmt::format("`{}`", esc(k.default_literal)))
       << " | " << esc(allowed_text(k)) << " | " << esc(k.doc) << " |\n";
-  o << "\nCross-field rules: the notch must be no deeper than the wall, shorter than the tube and inside it; the spacing must "
-       "leave at least 8 particles around and 4 along the tube; probes must lie in the wall and have unique names.\n";
+  o << "\nCross-field rules: the notch must be no deeper than the wall, shorter than the tube and inside it; "
+       "the spacing must "
+       "leave at least 8 particles around and 4 along the tube; probes must lie in the wall and have unique "
+       "names.\n";
   return o.str();
 }
 

@@ -28,15 +28,15 @@ struct Range {
 };
 
 struct KeySpec {
-  std::string path;              // "tube.inner_radius" (for probe keys: "name", "z", ...)
+  std::string path;  // "tube.inner_radius" (for probe keys: "name", "z", ...)
   Kind kind = Kind::real;
-  units::Dimension dim;          // quantities only
-  std::string default_literal;   // TOML literal; empty = required (probe keys) or derived
+  units::Dimension dim;         // quantities only
+  std::string default_literal;  // TOML literal; empty = required (probe keys) or derived
   Range range;
   std::vector<std::string> choices;  // enumeration / string_list
   std::string doc;
-  std::function<void(Case&, const Value&)> apply;          // top-level keys
-  std::function<void(Probe&, const Value&)> apply_probe;   // probe keys
+  std::function<void(Case&, const Value&)> apply;         // top-level keys
+  std::function<void(Probe&, const Value&)> apply_probe;  // probe keys
 };
 
 const std::vector<KeySpec>& schema();        // every top-level key, in document order

@@ -1,18 +1,21 @@
 // progress.cpp — see progress.hpp.
 #include "detfrac/core/progress.hpp"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <cstdio>
 
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
-
 namespace detfrac {
 
 Progress::Progress(std::string label, double t_end_s, double quiet_s)
-    : label_(std::move(label)), t_end_s_(t_end_s), quiet_s_(quiet_s), tty_(isatty(STDOUT_FILENO) != 0),
-      start_(clock::now()), last_print_(start_) {}
+    : label_(std::move(label)),
+      t_end_s_(t_end_s),
+      quiet_s_(quiet_s),
+      tty_(isatty(STDOUT_FILENO) != 0),
+      start_(clock::now()),
+      last_print_(start_) {}
 
 void Progress::update(double t_s, std::int64_t step) {
   if ((++calls_ & 63) != 0) return;
@@ -27,8 +30,8 @@ void Progress::update(double t_s, std::int64_t step) {
   const double frac = t_end_s_ > 0 ? t_s / t_end_s_ : 0.0;
   const double rate = step / elapsed;
   const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0.0;
-  const std::string line = fmt::format("{} {:5.1f}%  t = {:.4g} s  step {}  {:.0f} steps/s  ETA {:.0f} s", label_,
-                                       100 * frac, t_s, step, rate, eta);
+  const std::string line = fmt::format("{} {:5.1f}%  t = {:.4g} s  step {}  {:.0f} steps/s  ETA {:.0f} s",
+                                       label_, 100 * frac, t_s, step, rate, eta);
   if (tty_) {
     std::fprintf(stdout, "\r%s   ", line.c_str());
     std::fflush(stdout);

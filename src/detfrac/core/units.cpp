@@ -12,7 +12,9 @@
 namespace detfrac::units {
 namespace {
 
-Dimension make(int L, int M, int T, int K, int A) { return Dimension{{L, M, T, K, A}}; }
+Dimension make(int L, int M, int T, int K, int A) {
+  return Dimension{{L, M, T, K, A}};
+}
 
 struct UnitDef {
   std::string_view name;
@@ -22,22 +24,14 @@ struct UnitDef {
 
 const std::vector<UnitDef>& base_units() {
   static const std::vector<UnitDef> table = {
-      {"m", 1.0, make(1, 0, 0, 0, 0)},
-      {"g", 1e-3, make(0, 1, 0, 0, 0)},
-      {"s", 1.0, make(0, 0, 1, 0, 0)},
-      {"K", 1.0, make(0, 0, 0, 1, 0)},
-      {"rad", 1.0, make(0, 0, 0, 0, 1)},
-      {"deg", std::numbers::pi / 180.0, make(0, 0, 0, 0, 1)},
-      {"Pa", 1.0, make(-1, 1, -2, 0, 0)},
-      {"N", 1.0, make(1, 1, -2, 0, 0)},
-      {"J", 1.0, make(2, 1, -2, 0, 0)},
-      {"W", 1.0, make(2, 1, -3, 0, 0)},
-      {"Hz", 1.0, make(0, 0, -1, 0, 0)},
-      {"in", 0.0254, make(1, 0, 0, 0, 0)},
-      {"ft", 0.3048, make(1, 0, 0, 0, 0)},
-      {"bar", 1e5, make(-1, 1, -2, 0, 0)},
-      {"atm", 101325.0, make(-1, 1, -2, 0, 0)},
-      {"psi", 6894.757293168361, make(-1, 1, -2, 0, 0)},
+      {"m", 1.0, make(1, 0, 0, 0, 0)},          {"g", 1e-3, make(0, 1, 0, 0, 0)},
+      {"s", 1.0, make(0, 0, 1, 0, 0)},          {"K", 1.0, make(0, 0, 0, 1, 0)},
+      {"rad", 1.0, make(0, 0, 0, 0, 1)},        {"deg", std::numbers::pi / 180.0, make(0, 0, 0, 0, 1)},
+      {"Pa", 1.0, make(-1, 1, -2, 0, 0)},       {"N", 1.0, make(1, 1, -2, 0, 0)},
+      {"J", 1.0, make(2, 1, -2, 0, 0)},         {"W", 1.0, make(2, 1, -3, 0, 0)},
+      {"Hz", 1.0, make(0, 0, -1, 0, 0)},        {"in", 0.0254, make(1, 0, 0, 0, 0)},
+      {"ft", 0.3048, make(1, 0, 0, 0, 0)},      {"bar", 1e5, make(-1, 1, -2, 0, 0)},
+      {"atm", 101325.0, make(-1, 1, -2, 0, 0)}, {"psi", 6894.757293168361, make(-1, 1, -2, 0, 0)},
       {"min", 60.0, make(0, 0, 1, 0, 0)},
   };
   return table;
@@ -50,8 +44,9 @@ struct Prefix {
 
 const std::vector<Prefix>& prefixes() {
   static const std::vector<Prefix> table = {
-      {"T", 1e12}, {"G", 1e9}, {"M", 1e6}, {"k", 1e3}, {"c", 1e-2}, {"m", 1e-3},
-      {"u", 1e-6}, {"\xC2\xB5", 1e-6} /* µ */, {"n", 1e-9}, {"p", 1e-12},
+      {"T", 1e12}, {"G", 1e9},   {"M", 1e6},  {"k", 1e3},
+      {"c", 1e-2}, {"m", 1e-3},  {"u", 1e-6}, {"\xC2\xB5", 1e-6} /* µ */,
+      {"n", 1e-9}, {"p", 1e-12},
   };
   return table;
 }
@@ -64,8 +59,8 @@ std::optional<Quantity> lookup(std::string_view name) {
       const auto rest = name.substr(p.symbol.size());
       for (const auto& u : base_units())
         // Prefixed inch/foot/atm/psi/min are not units anyone writes; refusing them avoids surprises.
-        if (u.name == rest && rest != "in" && rest != "ft" && rest != "atm" && rest != "psi" && rest != "min" &&
-            rest != "deg")
+        if (u.name == rest && rest != "in" && rest != "ft" && rest != "atm" && rest != "psi" &&
+            rest != "min" && rest != "deg")
           return Quantity{p.factor * u.factor, u.dim};
     }
   }
@@ -163,8 +158,8 @@ class Parser {
       return Quantity{1.0, dimensionless()};
     }
     const std::size_t start = pos_;
-    while (pos_ < s_.size() &&
-           (std::isalpha(static_cast<unsigned char>(s_[pos_])) || static_cast<unsigned char>(s_[pos_]) >= 0x80))
+    while (pos_ < s_.size() && (std::isalpha(static_cast<unsigned char>(s_[pos_])) ||
+                                static_cast<unsigned char>(s_[pos_]) >= 0x80))
       ++pos_;
     const auto name = s_.substr(start, pos_ - start);
     if (name.empty()) fail("unexpected '" + std::string(s_.substr(pos_, 1)) + "'");
@@ -182,19 +177,45 @@ class Parser {
 
 }  // namespace
 
-Dimension dimensionless() { return make(0, 0, 0, 0, 0); }
-Dimension length() { return make(1, 0, 0, 0, 0); }
-Dimension mass() { return make(0, 1, 0, 0, 0); }
-Dimension time() { return make(0, 0, 1, 0, 0); }
-Dimension temperature() { return make(0, 0, 0, 1, 0); }
-Dimension angle() { return make(0, 0, 0, 0, 1); }
-Dimension pressure() { return make(-1, 1, -2, 0, 0); }
-Dimension density() { return make(-3, 1, 0, 0, 0); }
-Dimension speed() { return make(1, 0, -1, 0, 0); }
-Dimension rate() { return make(0, 0, -1, 0, 0); }
-Dimension specific_heat() { return make(2, 0, -2, -1, 0); }
-Dimension specific_energy() { return make(2, 0, -2, 0, 0); }
-Dimension inverse_temperature() { return make(0, 0, 0, -1, 0); }
+Dimension dimensionless() {
+  return make(0, 0, 0, 0, 0);
+}
+Dimension length() {
+  return make(1, 0, 0, 0, 0);
+}
+Dimension mass() {
+  return make(0, 1, 0, 0, 0);
+}
+Dimension time() {
+  return make(0, 0, 1, 0, 0);
+}
+Dimension temperature() {
+  return make(0, 0, 0, 1, 0);
+}
+Dimension angle() {
+  return make(0, 0, 0, 0, 1);
+}
+Dimension pressure() {
+  return make(-1, 1, -2, 0, 0);
+}
+Dimension density() {
+  return make(-3, 1, 0, 0, 0);
+}
+Dimension speed() {
+  return make(1, 0, -1, 0, 0);
+}
+Dimension rate() {
+  return make(0, 0, -1, 0, 0);
+}
+Dimension specific_heat() {
+  return make(2, 0, -2, -1, 0);
+}
+Dimension specific_energy() {
+  return make(2, 0, -2, 0, 0);
+}
+Dimension inverse_temperature() {
+  return make(0, 0, 0, -1, 0);
+}
 
 Dimension operator*(const Dimension& a, const Dimension& b) {
   Dimension r;
@@ -208,7 +229,9 @@ Dimension power(const Dimension& a, int n) {
   return r;
 }
 
-Quantity parse_unit(std::string_view expression) { return Parser(expression).parse(); }
+Quantity parse_unit(std::string_view expression) {
+  return Parser(expression).parse();
+}
 
 Quantity parse_quantity(std::string_view text) {
   std::size_t b = 0;
@@ -253,10 +276,18 @@ std::string describe(const Dimension& d) {
 
 std::string si_unit(const Dimension& d) {
   static const std::vector<std::pair<Dimension, const char*>> named = {
-      {dimensionless(), "1"},        {length(), "m"},           {mass(), "kg"},
-      {time(), "s"},                 {temperature(), "K"},      {angle(), "rad"},
-      {pressure(), "Pa"},            {density(), "kg/m^3"},     {speed(), "m/s"},
-      {rate(), "1/s"},               {specific_heat(), "J/(kg K)"}, {specific_energy(), "J/kg"},
+      {dimensionless(), "1"},
+      {length(), "m"},
+      {mass(), "kg"},
+      {time(), "s"},
+      {temperature(), "K"},
+      {angle(), "rad"},
+      {pressure(), "Pa"},
+      {density(), "kg/m^3"},
+      {speed(), "m/s"},
+      {rate(), "1/s"},
+      {specific_heat(), "J/(kg K)"},
+      {specific_energy(), "J/kg"},
       {inverse_temperature(), "1/K"},
   };
   for (const auto& [dim, name] : named)

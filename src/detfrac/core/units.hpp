@@ -23,12 +23,12 @@ Dimension mass();
 Dimension time();
 Dimension temperature();
 Dimension angle();
-Dimension pressure();           // Pa
-Dimension density();            // kg/m^3
-Dimension speed();              // m/s
-Dimension rate();               // 1/s
-Dimension specific_heat();      // J/(kg K)
-Dimension specific_energy();    // J/kg
+Dimension pressure();             // Pa
+Dimension density();              // kg/m^3
+Dimension speed();                // m/s
+Dimension rate();                 // 1/s
+Dimension specific_heat();        // J/(kg K)
+Dimension specific_energy();      // J/kg
 Dimension inverse_temperature();  // 1/K
 
 Dimension operator*(const Dimension& a, const Dimension& b);

@@ -11,7 +11,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-double overlap(double a0, double a1, double b0, double b1) { return std::max(0.0, std::min(a1, b1) - std::max(a0, b0)); }
+double overlap(double a0, double a1, double b0, double b1) {
+  return std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
+}
 
 struct Slot {
   bool on = false;
@@ -35,7 +37,8 @@ Slot slot_of(const Case& c) {
 bool inside_slot(const Case& c, double r_m, double theta_rad, double z_m) {
   const Slot s = slot_of(c);
   if (!s.on) return false;
-  return r_m > s.r_min && z_m > s.z_min && z_m < s.z_max && std::abs(angle_difference(theta_rad, s.theta)) < s.half_angle;
+  return r_m > s.r_min && z_m > s.z_min && z_m < s.z_max &&
+         std::abs(angle_difference(theta_rad, s.theta)) < s.half_angle;
 }
 
 TubeParticles build_tube(const Case& c) {
@@ -43,7 +46,8 @@ TubeParticles build_tube(const Case& c) {
   const double ri = c.tube.inner_radius_m, h = c.tube.wall_thickness_m, ro = ri + h, L = c.tube.length_m;
   Lattice& lat = out.lattice;
   lat.layers = c.particles.layers;
-  lat.n_theta = std::max(8, static_cast<int>(std::lround(2 * kPi * c.tube.mean_radius_m() / c.particles.spacing_m)));
+  lat.n_theta =
+      std::max(8, static_cast<int>(std::lround(2 * kPi * c.tube.mean_radius_m() / c.particles.spacing_m)));
   lat.n_z = std::max(4, static_cast<int>(std::lround(L / c.particles.spacing_m)));
   lat.dtheta_rad = 2 * kPi / lat.n_theta;
   lat.dz_m = L / lat.n_z;
@@ -77,7 +81,8 @@ TubeParticles build_tube(const Case& c) {
         double v = cell, a = il == 0 ? ri * lat.dtheta_rad * lat.dz_m : 0.0;
         if (s.on) {
           const double d = angle_difference(th, s.theta);
-          const double ov_t = overlap(d - 0.5 * lat.dtheta_rad, d + 0.5 * lat.dtheta_rad, -s.half_angle, s.half_angle);
+          const double ov_t =
+              overlap(d - 0.5 * lat.dtheta_rad, d + 0.5 * lat.dtheta_rad, -s.half_angle, s.half_angle);
           const double ov_z = overlap(z0, z1, s.z_min, s.z_max);
           const double ra = std::max(r0, s.r_min), rb = std::min(r1, s.r_max);
           if (rb > ra) v -= 0.5 * ov_t * (rb * rb - ra * ra) * ov_z;

@@ -12,10 +12,9 @@
 // The lattice is rotated so a particle column lies on the notch centre line, otherwise a slot
 // narrower than one cell would remove nothing.
 #pragma once
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "detfrac/core/angles.hpp"
 #include "detfrac/core/case.hpp"
@@ -57,7 +56,6 @@ TubeParticles build_tube(const Case& c);
 // Whether a point (cylindrical coordinates) lies inside the notch slot of the case (false when the
 // notch is disabled). Boundaries count as outside, so a particle exactly on the slot face is kept.
 bool inside_slot(const Case& c, double r_m, double theta_rad, double z_m);
-
 
 }  // namespace detfrac::geometry
 

@@ -1,9 +1,9 @@
 // csv.cpp — see csv.hpp.
 #include "detfrac/io/csv.hpp"
 
-#include <stdexcept>
-
 #include <fmt/format.h>
+
+#include <stdexcept>
 
 #include "detfrac/io/atomic_file.hpp"
 
@@ -11,7 +11,8 @@ namespace detfrac::io {
 
 void CsvTable::add_row(const std::vector<double>& row) {
   if (row.size() != columns_.size())
-    throw std::invalid_argument(fmt::format("CSV row has {} values for {} columns", row.size(), columns_.size()));
+    throw std::invalid_argument(
+        fmt::format("CSV row has {} values for {} columns", row.size(), columns_.size()));
   data_.insert(data_.end(), row.begin(), row.end());
 }
 

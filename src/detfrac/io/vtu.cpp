@@ -1,12 +1,12 @@
 // vtu.cpp — see vtu.hpp.
 #include "detfrac/io/vtu.hpp"
 
+#include <fmt/format.h>
+
 #include <bit>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "detfrac/io/atomic_file.hpp"
 
@@ -19,9 +19,11 @@ struct Block {
 };
 
 template <class T>
-Block make_block(const std::string& type, const std::string& name, int components, const T* data, std::size_t count) {
+Block make_block(const std::string& type, const std::string& name, int components, const T* data,
+                 std::size_t count) {
   Block b;
-  b.xml_head = fmt::format(R"(<DataArray type="{}" Name="{}" NumberOfComponents="{}" format="appended")", type, name, components);
+  b.xml_head = fmt::format(R"(<DataArray type="{}" Name="{}" NumberOfComponents="{}" format="appended")",
+                           type, name, components);
   const std::uint64_t nbytes = count * sizeof(T);
   b.bytes.resize(sizeof(nbytes) + nbytes);
   std::memcpy(b.bytes.data(), &nbytes, sizeof(nbytes));
@@ -31,16 +33,17 @@ Block make_block(const std::string& type, const std::string& name, int component
 
 }  // namespace
 
-void write_vtu(const std::filesystem::path& path, std::span<const double> points_xyz, const std::vector<PointField>& fields,
-               double time_s) {
+void write_vtu(const std::filesystem::path& path, std::span<const double> points_xyz,
+               const std::vector<PointField>& fields, double time_s) {
   static_assert(std::endian::native == std::endian::little, "the VTU writer declares LittleEndian");
   if (points_xyz.size() % 3 != 0) throw std::invalid_argument("write_vtu: point array is not 3 * n");
   const std::size_t n = points_xyz.size() / 3;
   std::vector<Block> point_data;
   for (const auto& f : fields) {
     if (f.data.size() != n * static_cast<std::size_t>(f.components))
-      throw std::invalid_argument(fmt::format("write_vtu: field {} has {} values for {} points x {} components", f.name,
-                                              f.data.size(), n, f.components));
+      throw std::invalid_argument(
+          fmt::format("write_vtu: field {} has {} values for {} points x {} components", f.name,
+                      f.data.size(), n, f.components));
     const std::vector<float> single(f.data.begin(), f.data.end());
     point_data.push_back(make_block("Float32", f.name, f.components, single.data(), single.size()));
   }
@@ -65,12 +68,15 @@ void write_vtu(const std::filesystem::path& path, std::span<const double> points
   };
   std::string xml;
   xml += "<?xml version=\"1.0\"?>\n";
-  xml += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  xml +=
+      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n";
   xml += "<UnstructuredGrid>\n<FieldData>\n";
   xml += head(btime) + "\n";
   xml += "</FieldData>\n";
   xml += fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n, n);
-  // Offsets accumulate in call order, so each head() is its own statement (operand order of + is unspecified).
+  // Offsets accumulate in call order, so each head() is its own statement (operand order of + is
+  // unspecified).
   xml += "<PointData>\n";
   for (auto& b : point_data) xml += head(b) + "\n";
   xml += "</PointData>\n<Points>\n";
@@ -85,7 +91,8 @@ void write_vtu(const std::filesystem::path& path, std::span<const double> points
   os.write(xml.data(), static_cast<std::streamsize>(xml.size()));
   os.write(btime.bytes.data(), static_cast<std::streamsize>(btime.bytes.size()));
   for (auto& b : point_data) os.write(b.bytes.data(), static_cast<std::streamsize>(b.bytes.size()));
-  for (Block* b : {&pts, &bc, &bo, &bt}) os.write(b->bytes.data(), static_cast<std::streamsize>(b->bytes.size()));
+  for (Block* b : {&pts, &bc, &bo, &bt})
+    os.write(b->bytes.data(), static_cast<std::streamsize>(b->bytes.size()));
   const std::string tail = "\n</AppendedData>\n</VTKFile>\n";
   os.write(tail.data(), static_cast<std::streamsize>(tail.size()));
   f.commit();
@@ -93,7 +100,9 @@ void write_vtu(const std::filesystem::path& path, std::span<const double> points
 
 void PvdSeries::add(double time_s, const std::string& file_name) {
   entries_.emplace_back(time_s, file_name);
-  std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+  std::string xml =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+      "byte_order=\"LittleEndian\">\n<Collection>\n";
   for (const auto& [t, name] : entries_)
     xml += fmt::format("  <DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, name);
   xml += "</Collection>\n</VTKFile>\n";

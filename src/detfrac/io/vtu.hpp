@@ -20,8 +20,8 @@ struct PointField {
 
 // Writes one snapshot. `points_xyz` holds 3 * n coordinates. Throws std::runtime_error on I/O failure
 // or std::invalid_argument when a field's size does not match the point count.
-void write_vtu(const std::filesystem::path& path, std::span<const double> points_xyz, const std::vector<PointField>& fields,
-               double time_s);
+void write_vtu(const std::filesystem::path& path, std::span<const double> points_xyz,
+               const std::vector<PointField>& fields, double time_s);
 
 class PvdSeries {
  public:

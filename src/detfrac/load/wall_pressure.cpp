@@ -1,12 +1,12 @@
 // wall_pressure.cpp — see wall_pressure.hpp.
 #include "detfrac/load/wall_pressure.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "detfrac/core/errors.hpp"
 
@@ -17,9 +17,15 @@ double CjTaylor::u_cj_m_s() const {
   // u_CJ = (p_CJ − p1)/(ρ1 U).
   return (p_cj_Pa - p1_Pa) * U_m_s / ((gamma + 1) * p_cj_Pa - p1_Pa);
 }
-double CjTaylor::c_cj_m_s() const { return U_m_s - u_cj_m_s(); }
-double CjTaylor::c3_m_s() const { return 0.5 * (gamma + 1) * c_cj_m_s() - 0.5 * (gamma - 1) * U_m_s; }
-double CjTaylor::p3_Pa() const { return p_cj_Pa * std::pow(c3_m_s() / c_cj_m_s(), 2 * gamma / (gamma - 1)); }
+double CjTaylor::c_cj_m_s() const {
+  return U_m_s - u_cj_m_s();
+}
+double CjTaylor::c3_m_s() const {
+  return 0.5 * (gamma + 1) * c_cj_m_s() - 0.5 * (gamma - 1) * U_m_s;
+}
+double CjTaylor::p3_Pa() const {
+  return p_cj_Pa * std::pow(c3_m_s() / c_cj_m_s(), 2 * gamma / (gamma - 1));
+}
 
 double CjTaylor::pressure_Pa(double x_m, double t_s) const {
   if (t_s <= 0 || x_m > U_m_s * t_s) return p1_Pa;
@@ -42,7 +48,9 @@ class NoPressure final : public WallPressure {
 class StaticPressure final : public WallPressure {
  public:
   StaticPressure(double p, double ramp) : p_(p), ramp_(ramp) {}
-  double pressure_Pa(double, double t) const override { return ramp_ > 0 ? p_ * std::min(1.0, t / ramp_) : p_; }
+  double pressure_Pa(double, double t) const override {
+    return ramp_ > 0 ? p_ * std::min(1.0, t / ramp_) : p_;
+  }
   std::string describe() const override { return fmt::format("static {:.4g} Pa, ramp {:.3g} s", p_, ramp_); }
 
  private:
@@ -53,7 +61,9 @@ class StepPressure final : public WallPressure {
  public:
   StepPressure(double p, double U, double z0) : p_(p), U_(U), z0_(z0) {}
   double pressure_Pa(double z, double t) const override { return z <= z0_ + U_ * t ? p_ : 0.0; }
-  std::string describe() const override { return fmt::format("step {:.4g} Pa at {:.1f} m/s from z = {:.4g} m", p_, U_, z0_); }
+  std::string describe() const override {
+    return fmt::format("step {:.4g} Pa at {:.1f} m/s from z = {:.4g} m", p_, U_, z0_);
+  }
 
  private:
   double p_, U_, z0_;
@@ -68,8 +78,9 @@ class CjTzPressure final : public WallPressure {
     return cj_.pressure_Pa(L_ + z, t + L_ / cj_.U_m_s) - cj_.p1_Pa;
   }
   std::string describe() const override {
-    return fmt::format("cj_tz U = {:.1f} m/s, p_CJ = {:.4g} Pa, p3 = {:.4g} Pa, c3 = {:.1f} m/s, gamma = {:.4f}", cj_.U_m_s,
-                       cj_.p_cj_Pa, cj_.p3_Pa(), cj_.c3_m_s(), cj_.gamma);
+    return fmt::format(
+        "cj_tz U = {:.1f} m/s, p_CJ = {:.4g} Pa, p3 = {:.4g} Pa, c3 = {:.1f} m/s, gamma = {:.4f}", cj_.U_m_s,
+        cj_.p_cj_Pa, cj_.p3_Pa(), cj_.c3_m_s(), cj_.gamma);
   }
 
  private:
@@ -102,10 +113,13 @@ class TablePressure final : public WallPressure {
         ++k;
       }
       if (k != t_.size())
-        throw InputError(fmt::format("load.file: {}:{}: {} pressures for {} times in the header", file, lineno, k, t_.size()));
+        throw InputError(fmt::format("load.file: {}:{}: {} pressures for {} times in the header", file,
+                                     lineno, k, t_.size()));
     }
-    if (z_.size() < 2 || t_.size() < 2 || !std::is_sorted(z_.begin(), z_.end()) || !std::is_sorted(t_.begin(), t_.end()))
-      throw InputError(fmt::format("load.file: '{}' needs at least 2 stations and 2 times, both increasing", file));
+    if (z_.size() < 2 || t_.size() < 2 || !std::is_sorted(z_.begin(), z_.end()) ||
+        !std::is_sorted(t_.begin(), t_.end()))
+      throw InputError(
+          fmt::format("load.file: '{}' needs at least 2 stations and 2 times, both increasing", file));
   }
   double pressure_Pa(double z, double t) const override {
     auto locate = [](const std::vector<double>& a, double v, std::size_t& i, double& f) {
@@ -128,9 +142,12 @@ class TablePressure final : public WallPressure {
     locate(t_, t, it, ft);
     const std::size_t nt = t_.size();
     auto at = [&](std::size_t a, std::size_t b) { return p_[a * nt + b]; };
-    return (1 - fz) * ((1 - ft) * at(iz, it) + ft * at(iz, it + 1)) + fz * ((1 - ft) * at(iz + 1, it) + ft * at(iz + 1, it + 1));
+    return (1 - fz) * ((1 - ft) * at(iz, it) + ft * at(iz, it + 1)) +
+           fz * ((1 - ft) * at(iz + 1, it) + ft * at(iz + 1, it + 1));
   }
-  std::string describe() const override { return fmt::format("table {} ({} stations x {} times)", file_, z_.size(), t_.size()); }
+  std::string describe() const override {
+    return fmt::format("table {} ({} stations x {} times)", file_, z_.size(), t_.size());
+  }
 
  private:
   std::string file_;
@@ -141,16 +158,23 @@ class TablePressure final : public WallPressure {
 
 std::unique_ptr<WallPressure> make_wall_pressure(const Case& c) {
   switch (c.load.source) {
-    case LoadSource::none: return std::make_unique<NoPressure>();
-    case LoadSource::static_pressure: return std::make_unique<StaticPressure>(c.load.pressure_Pa, c.load.ramp_s);
-    case LoadSource::step: return std::make_unique<StepPressure>(c.load.pressure_Pa, c.load.speed_m_s, c.load.front_z0_m);
+    case LoadSource::none:
+      return std::make_unique<NoPressure>();
+    case LoadSource::static_pressure:
+      return std::make_unique<StaticPressure>(c.load.pressure_Pa, c.load.ramp_s);
+    case LoadSource::step:
+      return std::make_unique<StepPressure>(c.load.pressure_Pa, c.load.speed_m_s, c.load.front_z0_m);
     case LoadSource::cj_tz:
       return std::make_unique<CjTzPressure>(
-          CjTaylor{c.load.cj_speed_m_s, c.load.cj_pressure_Pa, c.load.gamma, c.load.initial_pressure_Pa}, c.load.ignition_distance_m);
-    case LoadSource::table: return std::make_unique<TablePressure>(c.load.file);
-    case LoadSource::gas: break;
+          CjTaylor{c.load.cj_speed_m_s, c.load.cj_pressure_Pa, c.load.gamma, c.load.initial_pressure_Pa},
+          c.load.ignition_distance_m);
+    case LoadSource::table:
+      return std::make_unique<TablePressure>(c.load.file);
+    case LoadSource::gas:
+      break;
   }
-  throw InputError("load.source = \"gas\" needs the gas solver (issue 5), which this build does not have yet");
+  throw InputError(
+      "load.source = \"gas\" needs the gas solver (issue 5), which this build does not have yet");
 }
 
 }  // namespace detfrac::load

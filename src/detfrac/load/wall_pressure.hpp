@@ -29,10 +29,10 @@ class WallPressure {
 // One-γ CJ state and the Taylor–Zel'dovich wave behind it (reference_data.md §3).
 struct CjTaylor {
   double U_m_s, p_cj_Pa, gamma, p1_Pa;
-  double u_cj_m_s() const;   // particle speed behind the front, from the one-γ jump conditions
-  double c_cj_m_s() const;   // sound speed behind the front, U − u_CJ (CJ condition)
-  double c3_m_s() const;     // sound speed of the plateau
-  double p3_Pa() const;      // plateau pressure
+  double u_cj_m_s() const;  // particle speed behind the front, from the one-γ jump conditions
+  double c_cj_m_s() const;  // sound speed behind the front, U − u_CJ (CJ condition)
+  double c3_m_s() const;    // sound speed of the plateau
+  double p3_Pa() const;     // plateau pressure
   // Pressure at distance x from the closed end, time t after ignition.
   double pressure_Pa(double x_m, double t_s) const;
 };

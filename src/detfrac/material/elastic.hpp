@@ -4,10 +4,9 @@
 // law at small strain, is objective and stays well-posed in compression (St Venant–Kirchhoff does not).
 // Point-wise: no loops over particles.
 #pragma once
-#include <cmath>
-
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <cmath>
 
 namespace detfrac::material {
 

@@ -1,12 +1,12 @@
 // mls.cpp — see mls.hpp for the formulas.
 #include "detfrac/meshfree/mls.hpp"
 
+#include <fmt/format.h>
+
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/Cholesky>
-#include <fmt/format.h>
 
 #include "detfrac/core/angles.hpp"
 #include "detfrac/core/errors.hpp"
@@ -84,8 +84,8 @@ bool solve(const Weights& W, const Eigen::Matrix3d& M, PointShape& out) {
 }  // namespace
 
 bool shape_at(const Eigen::Vector3d& X, double r, double theta, double z, std::span<const std::int32_t> nbrs,
-              const std::vector<Eigen::Vector3d>& Xn, const Cylindrical& cyl, const std::vector<double>& volume,
-              const Support& sup, Basis basis, PointShape& out) {
+              const std::vector<Eigen::Vector3d>& Xn, const Cylindrical& cyl,
+              const std::vector<double>& volume, const Support& sup, Basis basis, PointShape& out) {
   thread_local Weights W;
   const std::size_t n = nbrs.size();
   W.w.resize(n);
@@ -106,9 +106,10 @@ bool shape_at(const Eigen::Vector3d& X, double r, double theta, double z, std::s
     const double sv = std::sqrt(a * a + b * b + cc * cc);
     W.w[j] = QuarticSpline::w(sv) * volume[J];
     // ∇w = w'(s)/(2s) ∇s², with ∇r = e_r, ∇θ = e_θ / r.
-    const Eigen::Vector3d grad_s2 = 2.0 * (dr / (sup.a_r_m * sup.a_r_m) * er +
-                                           sup.mean_radius_m * sup.mean_radius_m * dth / (sup.a_theta_m * sup.a_theta_m * r) * et +
-                                           dz / (sup.a_z_m * sup.a_z_m) * ez);
+    const Eigen::Vector3d grad_s2 =
+        2.0 * (dr / (sup.a_r_m * sup.a_r_m) * er +
+               sup.mean_radius_m * sup.mean_radius_m * dth / (sup.a_theta_m * sup.a_theta_m * r) * et +
+               dz / (sup.a_z_m * sup.a_z_m) * ez);
     W.dw[j] = 0.5 * QuarticSpline::dw_over_s(sv) * volume[J] * grad_s2;
     W.xi[j] = M * (Xn[J] - X);
   }
@@ -120,8 +121,9 @@ bool shape_at(const Eigen::Vector3d& X, double r, double theta, double z, std::s
   return false;
 }
 
-ShapeTable build_shape_table(const std::vector<Eigen::Vector3d>& X, const Cylindrical& cyl, const std::vector<double>& volume,
-                             const Support& sup, const NeighbourList& nbrs, Basis basis) {
+ShapeTable build_shape_table(const std::vector<Eigen::Vector3d>& X, const Cylindrical& cyl,
+                             const std::vector<double>& volume, const Support& sup, const NeighbourList& nbrs,
+                             Basis basis) {
   const std::size_t n = X.size();
   const std::size_t nnz = nbrs.index.size();
   ShapeTable t;
@@ -138,12 +140,14 @@ ShapeTable build_shape_table(const std::vector<Eigen::Vector3d>& X, const Cylind
     for (std::size_t i = 0; i < n; ++i) {
       const auto b = nbrs.offset[i], e = nbrs.offset[i + 1];
       std::span<const std::int32_t> row(nbrs.index.data() + b, static_cast<std::size_t>(e - b));
-      const bool ok = shape_at(X[i], cyl.r_m[i], cyl.theta_rad[i], cyl.z_m[i], row, X, cyl, volume, sup, basis, ps);
+      const bool ok =
+          shape_at(X[i], cyl.r_m[i], cyl.theta_rad[i], cyl.z_m[i], row, X, cyl, volume, sup, basis, ps);
       rcond[i] = ps.rcond;
       t.basis_terms[i] = static_cast<std::uint8_t>(ps.basis_terms);
       if (!ok) {
 #pragma omp critical
-        failed = failed < 0 ? static_cast<std::int64_t>(i) : std::min<std::int64_t>(failed, static_cast<std::int64_t>(i));
+        failed = failed < 0 ? static_cast<std::int64_t>(i)
+                            : std::min<std::int64_t>(failed, static_cast<std::int64_t>(i));
         continue;
       }
       for (auto k = b; k < e; ++k) {
@@ -161,7 +165,8 @@ ShapeTable build_shape_table(const std::vector<Eigen::Vector3d>& X, const Cylind
   if (failed >= 0) {
     const auto i = static_cast<std::size_t>(failed);
     throw InputError(fmt::format(
-        "meshfree: the MLS moment matrix is singular at particle {} (x, y, z) = ({:.4g}, {:.4g}, {:.4g}) m with {} neighbours "
+        "meshfree: the MLS moment matrix is singular at particle {} (x, y, z) = ({:.4g}, {:.4g}, {:.4g}) m "
+        "with {} neighbours "
         "(reciprocal condition {:.2e}); enlarge meshfree.support_inplane / meshfree.support_thickness",
         i, X[i].x(), X[i].y(), X[i].z(), nbrs.offset[i + 1] - nbrs.offset[i], rcond[i]));
   }

@@ -14,12 +14,11 @@
 // quadratic basis is ill-conditioned the linear basis is used (efg_notes.md: clamped end rings with
 // a_p ≤ 2 see only two axial positions), and a point where that fails too is an input error.
 #pragma once
+#include <Eigen/Core>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "detfrac/core/case.hpp"
 #include "detfrac/meshfree/kernel.hpp"
@@ -31,23 +30,23 @@ namespace detfrac::meshfree {
 constexpr double kMinRcond = 1e-10;
 
 struct PointShape {
-  std::vector<double> N;                 // one per neighbour
-  std::vector<Eigen::Vector3d> dN;       // ∇_X N_J
-  int basis_terms = 0;                   // 10 or 4 (0: failed)
-  double rcond = 0.0;                    // of the scaled moment matrix that was used
+  std::vector<double> N;            // one per neighbour
+  std::vector<Eigen::Vector3d> dN;  // ∇_X N_J
+  int basis_terms = 0;              // 10 or 4 (0: failed)
+  double rcond = 0.0;               // of the scaled moment matrix that was used
 };
 
 // Shape functions at an arbitrary point (r, θ, z given for the kernel) over the listed neighbours.
 // Returns false when even the linear basis is singular.
 bool shape_at(const Eigen::Vector3d& X, double r, double theta, double z, std::span<const std::int32_t> nbrs,
-              const std::vector<Eigen::Vector3d>& Xn, const Cylindrical& cyl, const std::vector<double>& volume,
-              const Support& sup, Basis basis, PointShape& out);
+              const std::vector<Eigen::Vector3d>& Xn, const Cylindrical& cyl,
+              const std::vector<double>& volume, const Support& sup, Basis basis, PointShape& out);
 
 // N and ∇N of every particle's neighbours at the particle (nodal integration), in the CSR layout of
 // the neighbour list, plus the transpose map used for gather-based assembly.
 struct ShapeTable {
-  std::vector<double> N;              // N_J(X_I) at entry k of row I
-  std::vector<Eigen::Vector3d> dN;    // ∇_X N_J(X_I)
+  std::vector<double> N;                // N_J(X_I) at entry k of row I
+  std::vector<Eigen::Vector3d> dN;      // ∇_X N_J(X_I)
   std::vector<std::int64_t> transpose;  // entry (J, I) for entry (I, J)
   // The same values laid out by columns: entry k of row J holds N_J(X_I) and ∇N_J(X_I) for the I of that
   // entry, so the force gather f_J = Σ_I V_I P_I ∇N_J(X_I) reads memory in order.
@@ -60,7 +59,8 @@ struct ShapeTable {
 };
 
 // Throws InputError naming the particle, its position and the condition number where no basis works.
-ShapeTable build_shape_table(const std::vector<Eigen::Vector3d>& X, const Cylindrical& cyl, const std::vector<double>& volume,
-                             const Support& sup, const NeighbourList& nbrs, Basis basis);
+ShapeTable build_shape_table(const std::vector<Eigen::Vector3d>& X, const Cylindrical& cyl,
+                             const std::vector<double>& volume, const Support& sup, const NeighbourList& nbrs,
+                             Basis basis);
 
 }  // namespace detfrac::meshfree

@@ -2,9 +2,8 @@
 #include "detfrac/meshfree/neighbours.hpp"
 
 #include <algorithm>
-#include <numbers>
-
 #include <nanoflann.hpp>
+#include <numbers>
 
 #include "detfrac/core/angles.hpp"
 
@@ -21,7 +20,8 @@ struct Cloud {
   }
 };
 
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3, std::uint32_t>;
+using Tree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3, std::uint32_t>;
 
 }  // namespace
 
@@ -57,8 +57,8 @@ std::int64_t NeighbourList::max_row() const {
   return m;
 }
 
-NeighbourList find_neighbours(const std::vector<Eigen::Vector3d>& X, const Cylindrical& cyl, const Support& sup,
-                              const LinkFilter& blocked) {
+NeighbourList find_neighbours(const std::vector<Eigen::Vector3d>& X, const Cylindrical& cyl,
+                              const Support& sup, const LinkFilter& blocked) {
   const std::size_t n = X.size();
   Cloud cloud{X};
   Tree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
@@ -80,7 +80,8 @@ NeighbourList find_neighbours(const std::vector<Eigen::Vector3d>& X, const Cylin
       row.reserve(hits.size());
       for (const auto& [j, d2] : hits) {
         (void)d2;
-        if (support_s2(sup, cyl.r_m[i], cyl.theta_rad[i], cyl.z_m[i], cyl.r_m[j], cyl.theta_rad[j], cyl.z_m[j]) < 1.0 &&
+        if (support_s2(sup, cyl.r_m[i], cyl.theta_rad[i], cyl.z_m[i], cyl.r_m[j], cyl.theta_rad[j],
+                       cyl.z_m[j]) < 1.0 &&
             (!blocked || j == i || !blocked(i, j)))
           row.push_back(static_cast<std::int32_t>(j));
       }
@@ -89,9 +90,11 @@ NeighbourList find_neighbours(const std::vector<Eigen::Vector3d>& X, const Cylin
   }
   NeighbourList out;
   out.offset.resize(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] = out.offset[i] + static_cast<std::int64_t>(rows[i].size());
+  for (std::size_t i = 0; i < n; ++i)
+    out.offset[i + 1] = out.offset[i] + static_cast<std::int64_t>(rows[i].size());
   out.index.resize(static_cast<std::size_t>(out.offset[n]));
-  for (std::size_t i = 0; i < n; ++i) std::copy(rows[i].begin(), rows[i].end(), out.index.begin() + out.offset[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    std::copy(rows[i].begin(), rows[i].end(), out.index.begin() + out.offset[i]);
   return out;
 }
 

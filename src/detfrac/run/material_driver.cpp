@@ -2,13 +2,12 @@
 // λ_t found each step by secant iterations on a copy of the state so that the lateral Cauchy stress vanishes.
 #include "detfrac/run/material_driver.hpp"
 
-#include <cmath>
-#include <cstdlib>
-
-#include <Eigen/LU>
-
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <cstdlib>
 
 #include "detfrac/core/errors.hpp"
 #include "detfrac/io/atomic_file.hpp"
@@ -64,7 +63,8 @@ int run_material(const Case& c, const std::string& resolved_toml, const std::fil
     }
     const Eigen::Matrix3d F = deformation(t, lat);
     if (law.update(F_old, F, dt, state, P) != material::Viscoplastic::Status::ok)
-      throw NumericalError(fmt::format("material point: non-finite update at t = {:.6g} s, step {} (strain {:.4g})", t, k, rate * t));
+      throw NumericalError(fmt::format(
+          "material point: non-finite update at t = {:.6g} s, step {} (strain {:.4g})", t, k, rate * t));
     F_old = F;
     const Eigen::Matrix3d sigma = P * F.transpose() / F.determinant();
     const bool shear = c.path.mode == PathMode::simple_shear;
@@ -76,11 +76,13 @@ int run_material(const Case& c, const std::string& resolved_toml, const std::fil
   table.write(out_dir / "material.csv");
   const std::string script = std::string(DETFRAC_SOURCE_DIR) + "/scripts/plots/material.py";
   if (std::filesystem::exists("/usr/bin/python3") && std::filesystem::exists(script)) {
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' >/dev/null 2>&1", script, out_dir.string());
+    const std::string cmd =
+        fmt::format("/usr/bin/python3 '{}' '{}' >/dev/null 2>&1", script, out_dir.string());
     if (std::system(cmd.c_str()) != 0) spdlog::warn("material.png not made (python3-matplotlib missing?)");
   }
-  spdlog::info("material point: {} steps to strain {:.3g}; final stress {:.4g} MPa, plastic strain {:.4g}, T {:.2f} K", steps,
-               c.path.end_strain, 1e-6 * last_stress, state.eqps, state.T_K);
+  spdlog::info(
+      "material point: {} steps to strain {:.3g}; final stress {:.4g} MPa, plastic strain {:.4g}, T {:.2f} K",
+      steps, c.path.end_strain, 1e-6 * last_stress, state.eqps, state.T_K);
   spdlog::info("results in {}", std::filesystem::absolute(out_dir).lexically_normal().string());
   return kExitOk;
 }

@@ -1,49 +1,57 @@
 // pipeline.cpp — see pipeline.hpp.
 #include "detfrac/run/pipeline.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <ostream>
 #include <regex>
 
-#include <fmt/format.h>
-#include <fmt/ostream.h>
-#include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
-
 #include "detfrac/core/deck.hpp"
 #include "detfrac/core/errors.hpp"
 #include "detfrac/core/progress.hpp"
-#include "detfrac/load/wall_pressure.hpp"
-#include "detfrac/solid/probes.hpp"
-#include "detfrac/solid/solid.hpp"
 #include "detfrac/core/version.hpp"
 #include "detfrac/io/atomic_file.hpp"
 #include "detfrac/io/csv.hpp"
 #include "detfrac/io/vtu.hpp"
+#include "detfrac/load/wall_pressure.hpp"
 #include "detfrac/run/report.hpp"
+#include "detfrac/solid/probes.hpp"
+#include "detfrac/solid/solid.hpp"
 
 namespace detfrac::run {
 namespace fs = std::filesystem;
 namespace {
 
 double dilatational_speed(const Case& c) {
-  const double E = c.material.youngs_modulus_Pa, nu = c.material.poisson_ratio, rho = c.material.density_kg_m3;
+  const double E = c.material.youngs_modulus_Pa, nu = c.material.poisson_ratio,
+               rho = c.material.density_kg_m3;
   return std::sqrt(E * (1 - nu) / (rho * (1 + nu) * (1 - 2 * nu)));
 }
 
 const char* probe_quantity_name(ProbeQuantity q) {
   switch (q) {
-    case ProbeQuantity::hoop_strain: return "hoop_strain";
-    case ProbeQuantity::axial_strain: return "axial_strain";
-    case ProbeQuantity::radial_displacement: return "radial_displacement";
-    case ProbeQuantity::pressure: return "pressure";
-    case ProbeQuantity::temperature: return "temperature";
-    case ProbeQuantity::plastic_strain: return "plastic_strain";
-    case ProbeQuantity::effective_stress: return "effective_stress";
+    case ProbeQuantity::hoop_strain:
+      return "hoop_strain";
+    case ProbeQuantity::axial_strain:
+      return "axial_strain";
+    case ProbeQuantity::radial_displacement:
+      return "radial_displacement";
+    case ProbeQuantity::pressure:
+      return "pressure";
+    case ProbeQuantity::temperature:
+      return "temperature";
+    case ProbeQuantity::plastic_strain:
+      return "plastic_strain";
+    case ProbeQuantity::effective_stress:
+      return "effective_stress";
   }
   return "?";
 }
@@ -80,14 +88,15 @@ Setup build_setup(const Case& c, PhaseTimers& timers) {
     meshfree::LinkFilter blocked;
     if (c.notch.enabled)
       blocked = [&c, &cyl](std::size_t i, std::size_t j) {
-        return geometry::segment_crosses_slot(c, cyl.r_m[i], cyl.theta_rad[i], cyl.z_m[i], cyl.r_m[j], cyl.theta_rad[j],
-                                              cyl.z_m[j]);
+        return geometry::segment_crosses_slot(c, cyl.r_m[i], cyl.theta_rad[i], cyl.z_m[i], cyl.r_m[j],
+                                              cyl.theta_rad[j], cyl.z_m[j]);
       };
     s.neighbours = meshfree::find_neighbours(s.tube.position_m, s.cyl, s.support, blocked);
   }
   {
     auto t = timers.scope("shape functions");
-    s.shapes = meshfree::build_shape_table(s.tube.position_m, s.cyl, s.tube.volume_m3, s.support, s.neighbours, c.meshfree.basis);
+    s.shapes = meshfree::build_shape_table(s.tube.position_m, s.cyl, s.tube.volume_m3, s.support,
+                                           s.neighbours, c.meshfree.basis);
   }
   return s;
 }
@@ -103,48 +112,63 @@ void print_derived(const Case& c, const Setup& s, std::ostream& os) {
   const double cd = dilatational_speed(c);
   fmt::print(os, "# derived figures\n");
   fmt::print(os, "nodes                  {}\n", t.size());
-  fmt::print(os, "lattice                {} around x {} along x {} layers ({} sites removed by the notch)\n", lat.n_theta,
-             lat.n_z, lat.layers, t.removed);
-  fmt::print(os, "spacing                circumferential {:.4g} mm (at mean radius), axial {:.4g} mm, radial {:.4g} mm\n",
+  fmt::print(os, "lattice                {} around x {} along x {} layers ({} sites removed by the notch)\n",
+             lat.n_theta, lat.n_z, lat.layers, t.removed);
+  fmt::print(os,
+             "spacing                circumferential {:.4g} mm (at mean radius), axial {:.4g} mm, radial "
+             "{:.4g} mm\n",
              1e3 * c.tube.mean_radius_m() * lat.dtheta_rad, 1e3 * lat.dz_m, 1e3 * lat.dr_m);
-  fmt::print(os, "wall volume            {:.9g} m^3 exact, notch {:.9g} m^3, particles {:.9g} m^3 (rel. diff {:.2e})\n",
-             t.wall_volume_m3, t.notch_volume_m3, vsum, std::abs(vsum - vexact) / vexact);
-  fmt::print(os, "inner surface          {} particles, area {:.9g} m^2 (exact {:.9g} m^2)\n", t.inner.size(), asum, aexact);
-  fmt::print(os, "end sets               upstream {} particles, downstream {}\n", t.upstream_end.size(), t.downstream_end.size());
+  fmt::print(
+      os,
+      "wall volume            {:.9g} m^3 exact, notch {:.9g} m^3, particles {:.9g} m^3 (rel. diff {:.2e})\n",
+      t.wall_volume_m3, t.notch_volume_m3, vsum, std::abs(vsum - vexact) / vexact);
+  fmt::print(os, "inner surface          {} particles, area {:.9g} m^2 (exact {:.9g} m^2)\n", t.inner.size(),
+             asum, aexact);
+  fmt::print(os, "end sets               upstream {} particles, downstream {}\n", t.upstream_end.size(),
+             t.downstream_end.size());
   fmt::print(os, "support semi-axes      radial {:.4g} mm, circumferential {:.4g} mm, axial {:.4g} mm\n",
              1e3 * s.support.a_r_m, 1e3 * s.support.a_theta_m, 1e3 * s.support.a_z_m);
   fmt::print(os, "links                  {} (neighbours per particle {} to {}, mean {:.1f}, self included)\n",
              s.neighbours.links(), s.neighbours.min_row(), s.neighbours.max_row(),
              t.size() ? static_cast<double>(s.neighbours.index.size()) / static_cast<double>(t.size()) : 0.0);
-  fmt::print(os, "shape functions        {} basis; {} particles fell back to linear; smallest reciprocal condition {:.2e} (particle {})\n",
-             c.meshfree.basis == Basis::quadratic ? "quadratic" : "linear", s.shapes.linear_fallbacks, s.shapes.min_rcond,
-             s.shapes.min_rcond_particle);
-  fmt::print(os, "wave speed             dilatational c_d = {:.1f} m/s; layer transit dr/c_d = {:.3g} ns\n", cd,
-             1e9 * lat.dr_m / cd);
+  fmt::print(os,
+             "shape functions        {} basis; {} particles fell back to linear; smallest reciprocal "
+             "condition {:.2e} (particle {})\n",
+             c.meshfree.basis == Basis::quadratic ? "quadratic" : "linear", s.shapes.linear_fallbacks,
+             s.shapes.min_rcond, s.shapes.min_rcond_particle);
+  fmt::print(os, "wave speed             dilatational c_d = {:.1f} m/s; layer transit dr/c_d = {:.3g} ns\n",
+             cd, 1e9 * lat.dr_m / cd);
   fmt::print(os, "mass                   {:.6g} kg\n", vsum * c.material.density_kg_m3);
   const auto load = load::make_wall_pressure(c);
   fmt::print(os, "load                   {}\n", load->describe());
   if (c.load.source == LoadSource::cj_tz) {
-    const load::CjTaylor cj{c.load.cj_speed_m_s, c.load.cj_pressure_Pa, c.load.gamma, c.load.initial_pressure_Pa};
-    fmt::print(os, "CJ state               u_CJ = {:.1f} m/s, c_CJ = {:.1f} m/s; plateau p3 = {:.4g} MPa, c3 = {:.1f} m/s\n",
+    const load::CjTaylor cj{c.load.cj_speed_m_s, c.load.cj_pressure_Pa, c.load.gamma,
+                            c.load.initial_pressure_Pa};
+    fmt::print(os,
+               "CJ state               u_CJ = {:.1f} m/s, c_CJ = {:.1f} m/s; plateau p3 = {:.4g} MPa, c3 = "
+               "{:.1f} m/s\n",
                cj.u_cj_m_s(), cj.c_cj_m_s(), 1e-6 * cj.p3_Pa(), cj.c3_m_s());
   }
   solid::Solid sol(c, s.tube, s.neighbours, s.shapes, *load);
   const double dt_crit = sol.critical_time_step();
   const double dt = c.time.safety * dt_crit;
-  fmt::print(os, "stable time step       {:.4g} ns (power iteration on M^-1 K) = {:.3f} dr/c_d; dt = {:.4g} ns, {} steps to {:.4g} s\n",
-             1e9 * dt_crit, dt_crit * cd / lat.dr_m, 1e9 * dt, static_cast<long long>(std::ceil(c.time.end_s / dt)), c.time.end_s);
+  fmt::print(os,
+             "stable time step       {:.4g} ns (power iteration on M^-1 K) = {:.3f} dr/c_d; dt = {:.4g} ns, "
+             "{} steps to {:.4g} s\n",
+             1e9 * dt_crit, dt_crit * cd / lat.dr_m, 1e9 * dt,
+             static_cast<long long>(std::ceil(c.time.end_s / dt)), c.time.end_s);
 }
 
 namespace {
 
 // Point fields of one snapshot, in the order the deck lists them.
 struct Snapshot {
-  std::vector<double> points, displacement, velocity, stress, effective, volume, layer, zeros, temperature, plastic;
+  std::vector<double> points, displacement, velocity, stress, effective, volume, layer, zeros, temperature,
+      plastic;
 };
 
-void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, const fs::path& dir, const std::string& name,
-                    io::PvdSeries& pvd) {
+void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, const fs::path& dir,
+                    const std::string& name, io::PvdSeries& pvd) {
   const std::size_t n = sol.size();
   Snapshot sn;
   sn.points.resize(3 * n);
@@ -176,15 +200,24 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
   }
   std::vector<io::PointField> fields;
   for (const auto& f : c.output.fields) {
-    if (f == "displacement") fields.push_back({f, 3, sn.displacement});
-    else if (f == "velocity") fields.push_back({f, 3, sn.velocity});
-    else if (f == "stress") fields.push_back({f, 6, sn.stress});
-    else if (f == "effective_stress") fields.push_back({f, 1, sn.effective});
-    else if (f == "volume") fields.push_back({f, 1, sn.volume});
-    else if (f == "layer") fields.push_back({f, 1, sn.layer});
-    else if (f == "damage") fields.push_back({f, 1, sn.zeros});  // no fracture in this build: nothing is broken
-    else if (f == "temperature") fields.push_back({f, 1, sn.temperature});
-    else if (f == "plastic_strain") fields.push_back({f, 1, sn.plastic});
+    if (f == "displacement")
+      fields.push_back({f, 3, sn.displacement});
+    else if (f == "velocity")
+      fields.push_back({f, 3, sn.velocity});
+    else if (f == "stress")
+      fields.push_back({f, 6, sn.stress});
+    else if (f == "effective_stress")
+      fields.push_back({f, 1, sn.effective});
+    else if (f == "volume")
+      fields.push_back({f, 1, sn.volume});
+    else if (f == "layer")
+      fields.push_back({f, 1, sn.layer});
+    else if (f == "damage")
+      fields.push_back({f, 1, sn.zeros});  // no fracture in this build: nothing is broken
+    else if (f == "temperature")
+      fields.push_back({f, 1, sn.temperature});
+    else if (f == "plastic_strain")
+      fields.push_back({f, 1, sn.plastic});
   }
   io::write_vtu(dir / name, sn.points, fields, sol.time_s());
   pvd.add(sol.time_s(), name);
@@ -197,8 +230,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   PhaseTimers timers;
   Setup s = build_setup(c, timers);
   const std::size_t n = s.tube.size();
-  spdlog::info("{}: {} particles, {} links; {} particles on the linear basis", c.meta.name, n, s.neighbours.links(),
-               s.shapes.linear_fallbacks);
+  spdlog::info("{}: {} particles, {} links; {} particles on the linear basis", c.meta.name, n,
+               s.neighbours.links(), s.shapes.linear_fallbacks);
   const auto load = load::make_wall_pressure(c);
   solid::Solid sol(c, s.tube, s.neighbours, s.shapes, *load);
   const solid::ProbeSet probes(c, s.tube.position_m, s.cyl, s.tube.volume_m3, s.support);
@@ -211,16 +244,17 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   sol.set_time_step(dt);
   const auto total_steps = static_cast<std::int64_t>(std::ceil(c.time.end_s / dt - 1e-9));
   spdlog::info("load: {}", load->describe());
-  spdlog::info("critical time step {:.4g} ns (power iteration on M^-1 K); dt = {:.4g} ns; {} steps to {:.4g} s", 1e9 * dt_crit,
-               1e9 * dt, total_steps, c.time.end_s);
+  spdlog::info(
+      "critical time step {:.4g} ns (power iteration on M^-1 K); dt = {:.4g} ns; {} steps to {:.4g} s",
+      1e9 * dt_crit, 1e9 * dt, total_steps, c.time.end_s);
 
   // Only now, with a valid deck and a working set-up, is anything written.
   fs::create_directories(opt.out_dir);
   io::write_text_file(opt.out_dir / "resolved.toml", resolved_toml);
 
   io::PvdSeries pvd(opt.out_dir / "particles.pvd");
-  io::CsvTable history(
-      {"time_s", "kinetic_J", "strain_energy_J", "internal_work_J", "external_work_J", "damping_work_J", "energy_error"});
+  io::CsvTable history({"time_s", "kinetic_J", "strain_energy_J", "internal_work_J", "external_work_J",
+                        "damping_work_J", "energy_error"});
   std::vector<std::string> cols{"time_s"};
   for (const auto& name : probes.names()) cols.push_back(name);
   io::CsvTable probe_table(cols);
@@ -228,15 +262,16 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   probe_table.reserve(static_cast<std::size_t>(total_steps) + 2);
   std::vector<double> peak(probes.size(), -std::numeric_limits<double>::infinity());
   std::vector<double> peak_time(probes.size(), 0.0);
-  double imbalance_max_J = 0;  // energy_error_max = this / the largest energy of the run
-  std::vector<double> hist_row(7), row, vals;   // reused every step
+  double imbalance_max_J = 0;                  // energy_error_max = this / the largest energy of the run
+  std::vector<double> hist_row(7), row, vals;  // reused every step
   auto record = [&]() {
     auto t = timers.scope("output");
     const auto& e = sol.energies();
     // The balance is meaningless while nothing has moved; count it once the work is non-trivial.
     const double err = e.scale_J > 0 ? e.balance_error() : 0.0;
     imbalance_max_J = std::max(imbalance_max_J, std::abs(e.imbalance_J()));
-    hist_row = {sol.time_s(), e.kinetic_J, e.strain_energy_J, e.internal_work_J, e.external_work_J, e.damping_work_J, err};
+    hist_row = {sol.time_s(),     e.kinetic_J, e.strain_energy_J, e.internal_work_J, e.external_work_J,
+                e.damping_work_J, err};
     history.add_row(hist_row);
     probes.values(sol, *load, vals);
     row.assign(1, sol.time_s());
@@ -282,7 +317,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   double step_s = 0;
   for (const char* ph : {"kinematics+material", "forces", "load", "update"}) step_s += timers.seconds(ph);
-  const double node_steps_per_s = step_s > 0 ? static_cast<double>(n) * static_cast<double>(sol.steps()) / step_s : 0.0;
+  const double node_steps_per_s =
+      step_s > 0 ? static_cast<double>(n) * static_cast<double>(sol.steps()) / step_s : 0.0;
   nlohmann::ordered_json j;
   j["version"] = version();
   j["git_hash"] = git_hash();
@@ -321,8 +357,12 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     const auto names = probes.names();
     for (std::size_t k = 0; k < names.size(); ++k) {
       const auto& p = c.probes[k];
-      pj[names[k]] = {{"quantity", probe_quantity_name(p.quantity)}, {"z_m", p.z_m}, {"theta_rad", p.theta_rad}, {"r_m", p.r_m},
-                      {"peak", peak[k]}, {"peak_time_s", peak_time[k]}};
+      pj[names[k]] = {{"quantity", probe_quantity_name(p.quantity)},
+                      {"z_m", p.z_m},
+                      {"theta_rad", p.theta_rad},
+                      {"r_m", p.r_m},
+                      {"peak", peak[k]},
+                      {"peak_time_s", peak_time[k]}};
     }
   }
   auto& tj = j["timers_s"];
@@ -334,7 +374,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     if (make_pictures(opt.out_dir)) spdlog::info("pictures made in {}", opt.out_dir.string());
   }
   for (const auto& name : timers.names()) spdlog::info("  {:<20} {:9.3f} s", name, timers.seconds(name));
-  spdlog::info("{} steps, node-steps/s = {:.4g}, energy balance error max {:.2e}", sol.steps(), node_steps_per_s, energy_error_max);
+  spdlog::info("{} steps, node-steps/s = {:.4g}, energy balance error max {:.2e}", sol.steps(),
+               node_steps_per_s, energy_error_max);
   spdlog::info("results in {}", fs::absolute(opt.out_dir).lexically_normal().string());
   if (!failure.empty()) {
     spdlog::error("{}", failure);
@@ -348,8 +389,10 @@ int run_bench(std::int64_t nodes, int layers, int steps, int threads, std::ostre
   // Intact Chao tube; spacing from N ≈ 2π R̄ L layers / s².
   const double Rm = 0.01975 + 0.000445, L = 0.914;
   const double spacing = std::sqrt(2 * std::numbers::pi * Rm * L * layers / static_cast<double>(nodes));
-  auto loaded = deck::load_text("", "bench", {fmt::format("particles.spacing={}", spacing), fmt::format("particles.layers={}", layers),
-                                             "notch.enabled=false", "initial.radial_velocity=\"1 m/s\"", "case.name=\"bench\""});
+  auto loaded = deck::load_text(
+      "", "bench",
+      {fmt::format("particles.spacing={}", spacing), fmt::format("particles.layers={}", layers),
+       "notch.enabled=false", "initial.radial_velocity=\"1 m/s\"", "case.name=\"bench\""});
   const Case& c = loaded.value;
   PhaseTimers setup_timers, timers;
   Setup s = build_setup(c, setup_timers);
@@ -361,11 +404,13 @@ int run_bench(std::int64_t nodes, int layers, int steps, int threads, std::ostre
   double step_s = 0;
   for (const auto& name : timers.names()) step_s += timers.seconds(name);
   const double rate = static_cast<double>(s.tube.size()) * steps / step_s;
-  fmt::print(os, "bench: {} particles ({} x {} x {}), {} links, {} steps, {} threads\n", s.tube.size(), s.tube.lattice.n_theta,
-             s.tube.lattice.n_z, layers, s.neighbours.links(), steps, threads);
-  for (const auto& name : setup_timers.names()) fmt::print(os, "  setup {:<22} {:9.3f} s\n", name, setup_timers.seconds(name));
+  fmt::print(os, "bench: {} particles ({} x {} x {}), {} links, {} steps, {} threads\n", s.tube.size(),
+             s.tube.lattice.n_theta, s.tube.lattice.n_z, layers, s.neighbours.links(), steps, threads);
+  for (const auto& name : setup_timers.names())
+    fmt::print(os, "  setup {:<22} {:9.3f} s\n", name, setup_timers.seconds(name));
   for (const auto& name : timers.names())
-    fmt::print(os, "  step  {:<22} {:9.3f} s  {:5.1f} %\n", name, timers.seconds(name), 100 * timers.seconds(name) / step_s);
+    fmt::print(os, "  step  {:<22} {:9.3f} s  {:5.1f} %\n", name, timers.seconds(name),
+               100 * timers.seconds(name) / step_s);
   fmt::print(os, "node_steps_per_s={:.6g}\n", rate);
   return kExitOk;
 }

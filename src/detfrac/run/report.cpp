@@ -1,10 +1,10 @@
 // report.cpp — see report.hpp.
 #include "detfrac/run/report.hpp"
 
-#include <cstdlib>
-
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+
+#include <cstdlib>
 
 namespace detfrac::run {
 
@@ -16,12 +16,13 @@ bool make_pictures(const std::filesystem::path& out_dir) {
     spdlog::warn("pictures skipped: {} or {} not found", python.string(), script.string());
     return false;
   }
-  const std::string cmd = fmt::format("'{}' '{}' '{}' >'{}' 2>&1", python.string(), script.string(), out_dir.string(),
-                                      (out_dir / "report.log").string());
+  const std::string cmd = fmt::format("'{}' '{}' '{}' >'{}' 2>&1", python.string(), script.string(),
+                                      out_dir.string(), (out_dir / "report.log").string());
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
-    spdlog::warn("pictures failed (exit {}); see {} (is python3-matplotlib installed? scripts/install_deps.sh)", rc,
-                 (out_dir / "report.log").string());
+    spdlog::warn(
+        "pictures failed (exit {}); see {} (is python3-matplotlib installed? scripts/install_deps.sh)", rc,
+        (out_dir / "report.log").string());
     return false;
   }
   return true;

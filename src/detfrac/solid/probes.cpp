@@ -1,9 +1,9 @@
 // probes.cpp — see probes.hpp.
 #include "detfrac/solid/probes.hpp"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "detfrac/core/errors.hpp"
 #include "detfrac/geometry/tube.hpp"
@@ -21,15 +21,23 @@ ProbeSet::ProbeSet(const Case& c, const std::vector<Eigen::Vector3d>& X, const m
     pt.et = Eigen::Vector3d(-st, ct, 0);
     pt.ez = Eigen::Vector3d(0, 0, 1);
     if (geometry::inside_slot(c, p.r_m, p.theta_rad, p.z_m))
-      throw InputError(fmt::format("probe \"{}\": the point lies inside the notch slot; move it (probe z, theta or r)", p.name));
+      throw InputError(fmt::format(
+          "probe \"{}\": the point lies inside the notch slot; move it (probe z, theta or r)", p.name));
     for (std::size_t j = 0; j < X.size(); ++j) {
-      if (meshfree::support_s2(sup, p.r_m, p.theta_rad, p.z_m, cyl.r_m[j], cyl.theta_rad[j], cyl.z_m[j]) >= 1.0) continue;
-      if (geometry::segment_crosses_slot(c, p.r_m, p.theta_rad, p.z_m, cyl.r_m[j], cyl.theta_rad[j], cyl.z_m[j])) continue;
+      if (meshfree::support_s2(sup, p.r_m, p.theta_rad, p.z_m, cyl.r_m[j], cyl.theta_rad[j], cyl.z_m[j]) >=
+          1.0)
+        continue;
+      if (geometry::segment_crosses_slot(c, p.r_m, p.theta_rad, p.z_m, cyl.r_m[j], cyl.theta_rad[j],
+                                         cyl.z_m[j]))
+        continue;
       pt.nbrs.push_back(static_cast<std::int32_t>(j));
     }
-    if (!meshfree::shape_at(pt.X, p.r_m, p.theta_rad, p.z_m, pt.nbrs, X, cyl, volume, sup, c.meshfree.basis, pt.shape))
-      throw InputError(fmt::format("probe \"{}\": no usable MLS support at (z, theta, r) = ({:.4g} m, {:.4g} rad, {:.4g} m) ({} particles near)",
-                                   p.name, p.z_m, p.theta_rad, p.r_m, pt.nbrs.size()));
+    if (!meshfree::shape_at(pt.X, p.r_m, p.theta_rad, p.z_m, pt.nbrs, X, cyl, volume, sup, c.meshfree.basis,
+                            pt.shape))
+      throw InputError(
+          fmt::format("probe \"{}\": no usable MLS support at (z, theta, r) = ({:.4g} m, {:.4g} rad, {:.4g} "
+                      "m) ({} particles near)",
+                      p.name, p.z_m, p.theta_rad, p.r_m, pt.nbrs.size()));
     probes_.push_back(std::move(pt));
   }
 }
@@ -60,17 +68,25 @@ void ProbeSet::values(const Solid& s, const load::WallPressure& load, std::vecto
     }
     double v = 0;
     switch (p.spec.quantity) {
-      case ProbeQuantity::hoop_strain: v = (F * p.et).norm() - 1.0; break;
-      case ProbeQuantity::axial_strain: v = (F * p.ez).norm() - 1.0; break;
-      case ProbeQuantity::radial_displacement: v = u.dot(p.er); break;
-      case ProbeQuantity::pressure: v = load.pressure_Pa(p.X.z() + u.z(), s.time_s()); break;
+      case ProbeQuantity::hoop_strain:
+        v = (F * p.et).norm() - 1.0;
+        break;
+      case ProbeQuantity::axial_strain:
+        v = (F * p.ez).norm() - 1.0;
+        break;
+      case ProbeQuantity::radial_displacement:
+        v = u.dot(p.er);
+        break;
+      case ProbeQuantity::pressure:
+        v = load.pressure_Pa(p.X.z() + u.z(), s.time_s());
+        break;
       case ProbeQuantity::effective_stress:
       case ProbeQuantity::temperature:
       case ProbeQuantity::plastic_strain: {
         // Particle values interpolated with the shape functions of the point.
         for (std::size_t k = 0; k < p.nbrs.size(); ++k) {
           const auto j = static_cast<std::size_t>(p.nbrs[k]);
-          const double q = p.spec.quantity == ProbeQuantity::temperature    ? s.temperature_K(j)
+          const double q = p.spec.quantity == ProbeQuantity::temperature      ? s.temperature_K(j)
                            : p.spec.quantity == ProbeQuantity::plastic_strain ? s.plastic_strain(j)
                                                                               : s.effective_stress_Pa(j);
           v += p.shape.N[k] * q;

@@ -1,13 +1,13 @@
 // solid.cpp — see solid.hpp.
 #include "detfrac/solid/solid.hpp"
 
+#include <fmt/format.h>
+
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <optional>
 #include <random>
-
-#include <Eigen/LU>
-#include <fmt/format.h>
 
 #include "detfrac/core/errors.hpp"
 #include "detfrac/material/from_case.hpp"
@@ -20,7 +20,10 @@ double Energies::balance_error() const {
 
 Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree::NeighbourList& nbrs,
              const meshfree::ShapeTable& shapes, const load::WallPressure& load)
-    : case_(c), nbrs_(nbrs), shapes_(shapes), load_(load),
+    : case_(c),
+      nbrs_(nbrs),
+      shapes_(shapes),
+      load_(load),
       law_(material::NeoHookean::from_young(c.material.youngs_modulus_Pa, c.material.poisson_ratio)) {
   const std::size_t n = tube.size();
   X_ = tube.position_m;
@@ -65,10 +68,7 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
     }
     apply_constraints(v_half_, 0.0);
   }
-  good_x_ = x_;
-  good_v_ = v_half_;
-  good_vp_state_ = vp_state_;
-  good_F_committed_ = F_committed_;
+  save_good_state();
 }
 
 double Solid::mass_kg() const {
@@ -128,8 +128,9 @@ void Solid::apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const {
   for (auto i : fixed_list_) constrain(static_cast<std::size_t>(i), v[static_cast<std::size_t>(i)], vz);
 }
 
-void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
-                           std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers, Mode mode) {
+void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
+                           std::vector<Eigen::Vector3d>& f_int, std::vector<Eigen::Vector3d>& f_ext,
+                           PhaseTimers* timers, Mode mode) {
   const std::size_t n = x.size();
   const auto& off = nbrs_.offset;
   const auto& idx = nbrs_.index;
@@ -180,14 +181,16 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std:
   strain_energy_ = energy;
   if (bad >= 0) {
     const auto i = static_cast<std::size_t>(bad);
-    throw NumericalError(fmt::format("material point {} at X = ({:.4g}, {:.4g}, {:.4g}) m failed (det F = {:.3g}{}) at t = {:.6g} s, step {}",
-                                     i, X_[i].x(), X_[i].y(), X_[i].z(), F_[i].determinant(),
-                                     vp_ ? ", or a non-finite viscoplastic update" : "", t, steps_));
+    throw NumericalError(
+        fmt::format("material point {} at X = ({:.4g}, {:.4g}, {:.4g}) m failed (det F = {:.3g}{}) at t = "
+                    "{:.6g} s, step {}",
+                    i, X_[i].x(), X_[i].y(), X_[i].z(), F_[i].determinant(),
+                    vp_ ? ", or a non-finite viscoplastic update" : "", t, steps_));
   }
   {
     std::optional<PhaseTimers::Scope> s;
     if (timers) s.emplace(*timers, "forces");
-    // Gather: f_J = Σ_{I ∈ nbr(J)} (V_I P_I ∇N_J(X_I) − V_I c N_J(X_I) r_I) + V_J c r_J.
+      // Gather: f_J = Σ_{I ∈ nbr(J)} (V_I P_I ∇N_J(X_I) − V_I c N_J(X_I) r_I) + V_J c r_J.
 #pragma omp parallel for schedule(static)
     for (std::size_t j = 0; j < n; ++j) {
       Eigen::Vector3d f = VcR_[j];
@@ -231,10 +234,15 @@ void Solid::check_state() {
     }
   if (bad >= 0 || !std::isfinite(energy_.kinetic_J)) {
     const auto i = static_cast<std::size_t>(std::max<std::int64_t>(bad, 0));
-    throw NumericalError(fmt::format("non-finite state at particle {} (X = ({:.4g}, {:.4g}, {:.4g}) m) at t = {:.6g} s, step {}; "
-                                     "the last good state is from t = {:.6g} s",
-                                     i, X_[i].x(), X_[i].y(), X_[i].z(), t_, steps_, good_t_));
+    throw NumericalError(fmt::format(
+        "non-finite state at particle {} (X = ({:.4g}, {:.4g}, {:.4g}) m) at t = {:.6g} s, step {}; "
+        "the last good state is from t = {:.6g} s",
+        i, X_[i].x(), X_[i].y(), X_[i].z(), t_, steps_, good_t_));
   }
+  save_good_state();
+}
+
+void Solid::save_good_state() {
   good_x_ = x_;
   good_v_ = v_half_;
   good_t_ = t_;
@@ -297,7 +305,8 @@ void Solid::step(PhaseTimers& timers) {
       dw_damp += du.dot(c * mass_[i] * v_mid);
       if (fixed_[i]) {
         // Reaction that enforced the constraint: m Δv/dt = f_ext − f_int − c m v_mid + R.
-        const Eigen::Vector3d R = mass_[i] * (v_new - v_old) / kick - f_ext_[i] + f_int_[i] + c * mass_[i] * v_mid;
+        const Eigen::Vector3d R =
+            mass_[i] * (v_new - v_old) / kick - f_ext_[i] + f_int_[i] + c * mass_[i] * v_mid;
         dw_react += du.dot(R);
       }
       x_[i] += du;
@@ -314,16 +323,20 @@ void Solid::step(PhaseTimers& timers) {
       const Eigen::Vector3d du = dt * v_half_[i];
       dw_int += 0.5 * du.dot(f_int_[i]);
       dw_ext += 0.5 * du.dot(f_ext_[i]);
-      const Eigen::Vector3d v_n = fixed_[i] ? v_half_[i] : Eigen::Vector3d(v_half_[i] + 0.5 * dt * (f_ext_[i] - f_int_[i]) / mass_[i]);
+      const Eigen::Vector3d v_n =
+          fixed_[i] ? v_half_[i]
+                    : Eigen::Vector3d(v_half_[i] + 0.5 * dt * (f_ext_[i] - f_int_[i]) / mass_[i]);
       ke += 0.5 * mass_[i] * v_n.squaredNorm();
     }
   }
   energy_.kinetic_J = ke;
   energy_.strain_energy_J = strain_energy_;
   energy_.internal_work_J += dw_int;
-  energy_.external_work_J += dw_ext + dw_react;  // a prescribed end does work on the tube like an external load
+  energy_.external_work_J +=
+      dw_ext + dw_react;  // a prescribed end does work on the tube like an external load
   energy_.damping_work_J += dw_damp;
-  energy_.scale_J = std::max({energy_.scale_J, energy_.kinetic_J, energy_.strain_energy_J, std::abs(energy_.external_work_J)});
+  energy_.scale_J = std::max(
+      {energy_.scale_J, energy_.kinetic_J, energy_.strain_energy_J, std::abs(energy_.external_work_J)});
   if (steps_ % 50 == 0) check_state();
 }
 
@@ -332,7 +345,8 @@ double Solid::critical_time_step(int max_iterations) {
   std::vector<Eigen::Vector3d> v(n), x(n), f0(n), f1(n), fe(n, Eigen::Vector3d::Zero());
   std::mt19937_64 rng(12345);
   std::normal_distribution<double> g;
-  for (std::size_t i = 0; i < n; ++i) v[i] = fixed_[i] ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g(rng), g(rng), g(rng));
+  for (std::size_t i = 0; i < n; ++i)
+    v[i] = fixed_[i] ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g(rng), g(rng), g(rng));
   compute_forces(x_, t_, f0, fe, nullptr, Mode::elastic_probe);
   const double scale = 1e-9;  // metres of perturbation: linear response, far above round-off
   double lambda = 0, lambda_prev = 0;

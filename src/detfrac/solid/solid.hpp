@@ -8,11 +8,10 @@
 // quadratic deformations) and is objective; it lifts the near-zero-energy odd–even modes of nodal
 // integration (efg_notes.md). docs/theory.md gives the reasons for this choice.
 #pragma once
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "detfrac/core/case.hpp"
 #include "detfrac/core/timer.hpp"
@@ -29,15 +28,16 @@ struct Energies {
   // At the integer time t_n: kinetic energy from v_n = v_{n−1/2} + dt/2 a_n; stored energy
   // U = Σ V ψ(F) + Π_stab; work of the internal, external, damping forces by the trapezoidal rule.
   double kinetic_J = 0, strain_energy_J = 0, internal_work_J = 0, external_work_J = 0, damping_work_J = 0;
-  double initial_J = 0;  // KE + U at t = 0
+  double initial_J = 0;      // KE + U at t = 0
   bool hyperelastic = true;  // false: no stored energy function, the balance uses the internal work
-  double scale_J = 0;    // running maximum of max(KE, U, |W_ext|)
+  double scale_J = 0;        // running maximum of max(KE, U, |W_ext|)
   // |KE + U + W_damp − W_ext − E_0| / scale (Belytschko, Liu & Moran, Nonlinear FE, §6.2.3): the energy
   // balance of the discrete system, relative to the largest energy reached so far. For a hyperelastic
   // solid this measures the consistency of forces and energy and the time-integration error.
   double balance_error() const;
   double imbalance_J() const {
-    return kinetic_J + (hyperelastic ? strain_energy_J : internal_work_J) + damping_work_J - external_work_J - initial_J;
+    return kinetic_J + (hyperelastic ? strain_energy_J : internal_work_J) + damping_work_J - external_work_J -
+           initial_J;
   }
 };
 
@@ -70,7 +70,9 @@ class Solid {
   double mass_kg() const;
   // Material state at each particle: temperature (T0 for the elastic law), equivalent plastic strain and
   // effective (von Mises) Cauchy stress.
-  double temperature_K(std::size_t i) const { return vp_ ? vp_state_[i].T_K : case_.material.reference_temperature_K; }
+  double temperature_K(std::size_t i) const {
+    return vp_ ? vp_state_[i].T_K : case_.material.reference_temperature_K;
+  }
   double plastic_strain(std::size_t i) const { return vp_ ? vp_state_[i].eqps : 0.0; }
   double effective_stress_Pa(std::size_t i) const;
 
@@ -92,7 +94,8 @@ class Solid {
   void apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const;
   void constrain(std::size_t i, Eigen::Vector3d& v, double vz) const;  // one particle's end condition
   double pulled_end_velocity(double t) const;
-  void check_state() ;
+  void check_state();
+  void save_good_state();
 
   const Case& case_;
   const meshfree::NeighbourList& nbrs_;
@@ -112,7 +115,7 @@ class Solid {
   std::vector<std::int32_t> inner_;
   std::vector<double> inner_area_;
   std::vector<Eigen::Vector3d> inner_normal_;
-  std::vector<std::uint8_t> fixed_;      // 1: held, 2: prescribed axial velocity
+  std::vector<std::uint8_t> fixed_;  // 1: held, 2: prescribed axial velocity
   std::vector<std::int32_t> fixed_list_;
   bool forces_current_ = false;
 
