@@ -13,6 +13,7 @@
 #include <numbers>
 #include <ostream>
 #include <regex>
+#include <stdexcept>
 
 #include "detfrac/core/deck.hpp"
 #include "detfrac/core/errors.hpp"
@@ -36,24 +37,11 @@ double dilatational_speed(const Case& c) {
   return std::sqrt(E * (1 - nu) / (rho * (1 + nu) * (1 - 2 * nu)));
 }
 
-const char* probe_quantity_name(ProbeQuantity q) {
-  switch (q) {
-    case ProbeQuantity::hoop_strain:
-      return "hoop_strain";
-    case ProbeQuantity::axial_strain:
-      return "axial_strain";
-    case ProbeQuantity::radial_displacement:
-      return "radial_displacement";
-    case ProbeQuantity::pressure:
-      return "pressure";
-    case ProbeQuantity::temperature:
-      return "temperature";
-    case ProbeQuantity::plastic_strain:
-      return "plastic_strain";
-    case ProbeQuantity::effective_stress:
-      return "effective_stress";
-  }
-  return "?";
+// The deck's own list of probe quantities names them (the enum follows its order), so there is one list.
+const std::string& probe_quantity_name(ProbeQuantity q) {
+  for (const auto& k : deck::probe_schema())
+    if (k.path == "quantity") return k.choices.at(static_cast<std::size_t>(q));
+  throw std::logic_error("probe schema has no quantity key");
 }
 
 }  // namespace
