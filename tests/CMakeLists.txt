@@ -2,10 +2,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(detfrac_unit_tests
-  unit/test_units.cpp unit/test_deck.cpp unit/test_geometry.cpp unit/test_neighbours.cpp unit/test_io.cpp
-  unit/test_mls.cpp unit/test_load.cpp unit/test_viscoplastic.cpp
-  unit/test_material_driver.cpp)
+# Test sources by glob: a new test_*.cpp under unit/ or verification/ joins its executable by itself.
+file(GLOB DETFRAC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+file(GLOB DETFRAC_VERIFICATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verification/test_*.cpp)
+add_executable(detfrac_unit_tests ${DETFRAC_UNIT_TEST_SOURCES})
 target_link_libraries(detfrac_unit_tests PRIVATE detfrac_lib GTest::gtest_main detfrac_warnings)
 target_compile_definitions(detfrac_unit_tests PRIVATE DETFRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(detfrac_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -24,8 +24,7 @@ add_test(NAME vtu_independent_reader
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_vtu_reader.py $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
 set_tests_properties(vtu_independent_reader PROPERTIES LABELS unit)
 
-add_executable(detfrac_verification_tests verification/test_tube_mechanics.cpp verification/test_patch.cpp
-  verification/test_tang.cpp)
+add_executable(detfrac_verification_tests ${DETFRAC_VERIFICATION_TEST_SOURCES})
 target_link_libraries(detfrac_verification_tests PRIVATE detfrac_lib GTest::gtest_main detfrac_warnings)
 gtest_discover_tests(detfrac_verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
 

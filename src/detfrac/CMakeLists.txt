@@ -1,13 +1,9 @@
 # libdetfrac: every module of DESIGN.md in one static library; the apps and tests link it.
+# Every module's sources by glob (CONFIGURE_DEPENDS re-globs at build time), so adding a file to a
+# module never needs an edit here.
+file(GLOB DETFRAC_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
 add_library(detfrac_lib STATIC
-  core/units.cpp core/deck.cpp core/log.cpp core/progress.cpp
-  geometry/tube.cpp
-  meshfree/neighbours.cpp meshfree/mls.cpp
-  load/wall_pressure.cpp
-  material/viscoplastic.cpp
-  solid/solid.cpp solid/probes.cpp
-  io/atomic_file.cpp io/vtu.cpp io/csv.cpp
-  run/pipeline.cpp run/report.cpp run/material_driver.cpp
+  ${DETFRAC_LIB_SOURCES}
   ${DETFRAC_VERSION_CPP})
 add_dependencies(detfrac_lib detfrac_version)
 set_source_files_properties(${DETFRAC_VERSION_CPP} PROPERTIES GENERATED TRUE)
