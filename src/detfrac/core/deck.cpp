@@ -346,6 +346,53 @@ std::vector<KeySpec> build_schema() {
   s.push_back(quantity("gas.driver_length", length(), "\"1.52 m\"", non_negative(),
                        "Length of the detonation tube upstream of the specimen (Chao: 1.52 m).",
                        [](Case& c, double v) { c.gas.driver_length_m = v; }));
+  s.push_back(boolean("gas.only", "false",
+                      "Gas-only run: the detonation in the rigid tube (gas.driver_length + tube.length) with its "
+                      "outputs and pictures, no solid. With `false` the gas runs only when `load.source = "
+                      "\"gas\"`.",
+                      [](Case& c, bool v) { c.gas.only = v; }));
+  s.push_back(quantity("gas.resolution", length(), "\"1 mm\"", left_open(0.0, 0.1),
+                       "Cell size (finite_volume) or initial particle spacing (particles).",
+                       [](Case& c, double v) { c.gas.resolution_m = v; }));
+  s.push_back(real("gas.cfl", "0.8", left_open(0.0, 1.0),
+                   "Courant number: the fastest wave crosses this fraction of a cell or particle per step.",
+                   [](Case& c, double v) { c.gas.cfl = v; }));
+  s.push_back(quantity("gas.ignition_length", length(), "\"20 mm\"", positive(),
+                       "Length of the hot, high-pressure region at the closed end that starts the detonation "
+                       "(burnt gas at the fill density).",
+                       [](Case& c, double v) { c.gas.ignition_length_m = v; }));
+  s.push_back(real("gas.ignition_pressure_factor", "1.0", closed(0.1, 10.0),
+                   "Pressure of the ignition region in multiples of the model's p_CJ.",
+                   [](Case& c, double v) { c.gas.ignition_pressure_factor = v; }));
+  s.push_back(real("gas.burn_threshold", "2.0", closed(1.0, 10.0),
+                   "cv_burn: burn only where p exceeds this multiple of the fill pressure (weak pre-compression "
+                   "must not start burning; methods.md 3.2).",
+                   [](Case& c, double v) { c.gas.burn_threshold = v; }));
+  s.push_back(real("gas.activation_energy", "25", closed(0.0, 100.0),
+                   "arrhenius: E_A of exp(-E_A rho/p) in units of p0/rho0 of the fill (Henrick et al.: 25-28).",
+                   [](Case& c, double v) { c.gas.activation_energy = v; }));
+  s.push_back(quantity("gas.half_reaction_length", length(), "\"1 mm\"", positive(),
+                       "arrhenius: distance behind the CJ shock where Y = 1/2 (steady ZND); sets the "
+                       "pre-exponential k. Resolve it with 10-20 cells.",
+                       [](Case& c, double v) { c.gas.half_reaction_length_m = v; }));
+  s.push_back(real("gas.gamma", "0", closed(0.0, 3.0),
+                   "Ratio of specific heats; 0 takes the one-gamma fit of C2H4 + 3 O2 (reference_data.md 2b, "
+                   "exact U_CJ and p_CJ). Otherwise > 1, and q is tuned to U_CJ unless gas.heat_release is set.",
+                   [](Case& c, double v) { c.gas.gamma = v; }));
+  s.push_back(quantity("gas.heat_release", specific_energy(), "\"0 J/kg\"", non_negative(),
+                       "Heat release q; 0 takes the mixture fit.",
+                       [](Case& c, double v) { c.gas.heat_release_J_kg = v; }));
+  s.push_back(quantity("gas.end_time", time(), "\"0 s\"", non_negative(),
+                       "End of the gas run after ignition. 0: with load.source = \"gas\", until the solid's "
+                       "time.end after the front enters the specimen; gas-only, until 1.2 x the plateau's "
+                       "arrival at the notch station.",
+                       [](Case& c, double v) { c.gas.end_time_s = v; }));
+  s.push_back(quantity("gas.station_spacing", length(), "\"2 mm\"", positive(),
+                       "Spacing of the wall-pressure stations along the specimen (the p(z, t) table).",
+                       [](Case& c, double v) { c.gas.station_spacing_m = v; }));
+  s.push_back(quantity("gas.record_interval", time(), "\"1 us\"", positive(),
+                       "Time between rows of the p(z, t) table.",
+                       [](Case& c, double v) { c.gas.record_interval_s = v; }));
   // [output]
   s.push_back(quantity("output.interval", time(), "\"10 us\"", positive(),
                        "Simulated time between particle snapshots (VTU).",
@@ -709,6 +756,15 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
         at("particles.spacing"), "particles.spacing",
         fmt::format("{} m leaves fewer than 8 particles around or 4 along the tube; allowed: <= {} m",
                     format_number(c.particles.spacing_m), format_number(std::min(circumference / 8, L / 4))));
+  if (c.gas.gamma != 0 && c.gas.gamma <= 1)
+    v.error(at("gas.gamma"), "gas.gamma",
+            fmt::format("{} is not a ratio of specific heats; allowed: 0 (the mixture fit) or (1, 3]",
+                        format_number(c.gas.gamma)));
+  if (c.gas.ignition_length_m < 2 * c.gas.resolution_m)
+    v.error(at("gas.ignition_length"), "gas.ignition_length",
+            fmt::format("{} m spans fewer than 2 cells of gas.resolution = {} m; allowed: >= {} m",
+                        format_number(c.gas.ignition_length_m), format_number(c.gas.resolution_m),
+                        format_number(2 * c.gas.resolution_m)));
   std::set<std::string> names;
   for (std::size_t i = 0; i < c.probes.size(); ++i) {
     auto& p = c.probes[i];

@@ -1,0 +1,166 @@
+// tube.cpp — see tube.hpp.
+#include "detfrac/gas/tube.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace detfrac::gas {
+
+double crossing_time(const std::vector<double>& t, const std::vector<double>& x, double xt) {
+  for (std::size_t k = 1; k < x.size(); ++k)
+    if (x[k] >= xt && x[k - 1] < xt)
+      return t[k - 1] + (t[k] - t[k - 1]) * (xt - x[k - 1]) / (x[k] - x[k - 1]);
+  return x.empty() || x.front() < xt ? -1.0 : t.front();
+}
+
+TubeResult run_tube(const TubeSpec& s) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  Problem pb;
+  pb.eos = s.eos;
+  pb.reaction = s.reaction;
+  pb.x0_m = 0;
+  pb.x1_m = s.length_m;
+  pb.cells = std::max(4, static_cast<int>(std::lround(s.length_m / s.dx_m)));
+  pb.cfl = s.cfl;
+  pb.left.kind = Boundary::wall;
+  pb.right.kind = Boundary::transmissive;
+  const double p_ign = s.ignition_pressure_factor * s.cj.p_Pa;
+  pb.initial = [&](double x) {
+    return x < s.ignition_length_m ? Prim{s.rho0_kg_m3, 0, p_ign, 0} : Prim{s.rho0_kg_m3, 0, s.p0_Pa, 1};
+  };
+  auto solver = make_solver(s.scheme, pb);
+  TubeResult r;
+  r.cells = pb.cells;
+  const double dx = s.length_m / pb.cells;
+  r.fit_start_x_m = s.ignition_length_m + 20 * dx;
+  r.station_x_m = s.station_x_m;
+  const double pth = s.p0_Pa + 0.5 * (s.cj.p_Pa - s.p0_Pa);
+  const double station_gap = s.station_x_m.size() > 1 ? s.station_x_m[1] - s.station_x_m[0] : dx;
+  const double record_from_x = s.station_x_m.empty() ? 0 : s.station_x_m.front() - 3 * station_gap - 3 * dx;
+  std::vector<double> row;
+  double next_record = -1, next_xt = 0, front_prev = 0;
+  for (int i = 0; i < s.xt_points; ++i) r.xt_x_m.push_back((i + 0.5) * s.length_m / s.xt_points);
+  auto sample = [&]() {
+    const double t = solver->time_s();
+    const double xf = solver->front_position(pth);
+    r.front_t_s.push_back(t);
+    r.front_x_m.push_back(xf);
+    if (r.arrival_t_s < 0 && xf >= s.arrival_x_m && t > 0)
+      r.arrival_t_s = t - (t - r.front_t_s[r.front_t_s.size() - 2]) * (xf - s.arrival_x_m) /
+                              std::max(xf - front_prev, 1e-300);
+    front_prev = xf;
+    r.history_t_s.push_back(t);
+    r.history_p_Pa.push_back(solver->pressure_at(s.history_x_m));
+    for (std::size_t i = 0; i < solver->size(); ++i)
+      if (solver->x(i) >= r.fit_start_x_m) r.peak_p_Pa = std::max(r.peak_p_Pa, solver->w(i).p);
+    if (!s.station_x_m.empty() && next_record < 0 && xf >= record_from_x) next_record = t;
+    if (next_record >= 0 && t >= next_record - 1e-12 * s.record_interval_s) {
+      r.table_t_s.push_back(t);
+      for (double xs : s.station_x_m) row.push_back(solver->pressure_at(xs));
+      next_record += s.record_interval_s;
+    }
+    if (t >= next_xt - 1e-12 * s.xt_interval_s) {
+      r.xt_t_s.push_back(t);
+      for (double xs : r.xt_x_m) r.xt_p_Pa.push_back(solver->pressure_at(xs));
+      next_xt += s.xt_interval_s;
+    }
+  };
+  // The plateau is measured on a profile taken before the front leaves the tube (0.9 of its length).
+  bool profile_taken = false;
+  auto take_profile = [&]() {
+    r.final_x_m.clear();
+    r.final_p_Pa.clear();
+    for (std::size_t i = 0; i < solver->size(); ++i) {
+      r.final_x_m.push_back(solver->x(i));
+      r.final_p_Pa.push_back(solver->w(i).p);
+    }
+    r.final_t_s = solver->time_s();
+    r.final_front_x_m = solver->front_position(pth);
+    profile_taken = true;
+  };
+  sample();
+  while (solver->time_s() < s.end_time_s * (1 - 1e-12)) {
+    if (!profile_taken && r.front_x_m.back() >= 0.9 * s.length_m) take_profile();
+    if (r.arrival_t_s >= 0 && solver->time_s() >= r.arrival_t_s + s.after_arrival_s) break;
+    const double dt = std::min(solver->stable_dt(), s.end_time_s - solver->time_s());
+    solver->step(dt);
+    sample();
+  }
+  // Rows were gathered time-major; the table is station-major (one row per station, as in the CSV).
+  const std::size_t nt = r.table_t_s.size(), ns = s.station_x_m.size();
+  r.table_p_Pa.resize(nt * ns);
+  for (std::size_t j = 0; j < nt; ++j)
+    for (std::size_t k = 0; k < ns; ++k) r.table_p_Pa[k * nt + j] = row[j * ns + k];
+  if (!profile_taken) take_profile();
+  r.steps = solver->steps();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+TubeFigures analyse(const TubeSpec& s, const TubeResult& r) {
+  TubeFigures f;
+  // Least-squares line through the front track between the fit start and 5 cells before the open end.
+  const double x_hi = s.length_m - 5 * s.dx_m;
+  double n = 0, st = 0, sx = 0, stt = 0, stx = 0;
+  for (std::size_t k = 0; k < r.front_t_s.size(); ++k) {
+    const double t = r.front_t_s[k], x = r.front_x_m[k];
+    if (x < r.fit_start_x_m || x > x_hi) continue;
+    n += 1;
+    st += t;
+    sx += x;
+    stt += t * t;
+    stx += t * x;
+  }
+  if (n >= 3) {
+    f.front_speed_m_s = (n * stx - st * sx) / (n * stt - st * st);
+    const double b = (sx - f.front_speed_m_s * st) / n;
+    f.front_origin_t_s = -b / f.front_speed_m_s;
+  }
+  for (double p : r.history_p_Pa) f.peak_pressure_Pa = std::max(f.peak_pressure_Pa, p);
+  // Plateau from the profile.
+  const double xf = r.final_front_x_m;
+  double sum = 0, cnt = 0;
+  for (std::size_t i = 0; i < r.final_x_m.size(); ++i)
+    if (r.final_x_m[i] >= 0.05 * xf && r.final_x_m[i] <= 0.35 * xf) {
+      sum += r.final_p_Pa[i];
+      cnt += 1;
+    }
+  if (cnt > 0) {
+    const double p3 = sum / cnt;
+    f.plateau_pressure_Pa = p3;
+    // Hinge fit over [0.05 xf, first x where p exceeds p3 + ¼(p_front − p3)]: p = p3 before x_e,
+    // p3 + σ(x − x_e) after, σ by least squares for each candidate x_e; the smallest residual wins.
+    double pfront = 0;
+    for (double p : r.final_p_Pa) pfront = std::max(pfront, p);
+    std::vector<double> xs, ps;
+    for (std::size_t i = 0; i < r.final_x_m.size(); ++i) {
+      if (r.final_x_m[i] < 0.05 * xf) continue;
+      if (r.final_p_Pa[i] > p3 + 0.25 * (pfront - p3)) break;
+      xs.push_back(r.final_x_m[i]);
+      ps.push_back(r.final_p_Pa[i] - p3);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t e = 1; e + 2 < xs.size(); ++e) {
+      double a = 0, b = 0, sse = 0;
+      for (std::size_t i = e; i < xs.size(); ++i) {
+        a += (xs[i] - xs[e]) * ps[i];
+        b += (xs[i] - xs[e]) * (xs[i] - xs[e]);
+      }
+      const double sigma = b > 0 ? a / b : 0;
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        const double model = i < e ? 0 : sigma * (xs[i] - xs[e]);
+        sse += (ps[i] - model) * (ps[i] - model);
+      }
+      if (sse < best) {
+        best = sse;
+        f.plateau_end_x_m = xs[e];
+      }
+    }
+    const double t_eff = r.final_t_s - f.front_origin_t_s;
+    if (t_eff > 0) f.plateau_end_speed_m_s = f.plateau_end_x_m / t_eff;
+  }
+  return f;
+}
+
+}  // namespace detfrac::gas
