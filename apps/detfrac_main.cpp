@@ -14,6 +14,7 @@
 #include "detfrac/core/log.hpp"
 #include "detfrac/core/timer.hpp"
 #include "detfrac/core/version.hpp"
+#include "detfrac/gas/stage.hpp"
 #include "detfrac/run/material_driver.hpp"
 #include "detfrac/run/pipeline.hpp"
 
@@ -100,6 +101,10 @@ int dispatch(int argc, char** argv) {
   run::require_supported(loaded.value);
   if (check->parsed()) {
     std::cout << loaded.resolved_toml << "\n";
+    if (loaded.value.gas.only) {  // a gas-only case has no solid to set up
+      gas::print_gas_derived(loaded.value, std::cout);
+      return kExitOk;
+    }
     PhaseTimers timers;
     auto setup = run::build_setup(loaded.value, timers);
     run::print_derived(loaded.value, setup, std::cout);

@@ -47,6 +47,17 @@ for k in version case nodes links steps dt_s t_end_s wall_s threads node_steps_p
   grep -q "\"$k\"" res/summary.json || { echo "FAIL: summary.json lacks $k"; fail=1; }
 done
 ls -a res | grep -q '\.tmp' && { echo "FAIL: temporary files left in res/"; fail=1; }
+# Gas: a gas-only case checks and runs (coarse and short here), an uncalibrated fill is refused with exit 2.
+expect 0 "model CJ state" check "$src/cases/detonation_100kPa.toml"
+expect 2 "gas.initial_pressure" check "$src/cases/detonation_100kPa.toml" --set 'gas.initial_pressure="50 kPa"'
+expect 0 "results in" run "$src/cases/detonation_100kPa.toml" --out gasres --set 'gas.resolution="5 mm"' \
+  --set 'gas.end_time="1.2 ms"'
+for f in resolved.toml summary.json gas_pressure.csv gas_history.csv gas_front.csv gas_xt.csv gas_profile.csv; do
+  [ -s "gasres/$f" ] || { echo "FAIL: gas run did not write $f"; fail=1; }
+done
+for k in cj_speed_m_s cj_pressure_Pa front_speed_m_s peak_pressure_Pa plateau_pressure_Pa plateau_end_speed_m_s; do
+  grep -q "\"$k\"" gasres/summary.json || { echo "FAIL: summary.json gas object lacks $k"; fail=1; }
+done
 # resolved.toml runs again as it is and gives the same particle count.
 expect 0 "results in" run res/resolved.toml --out res2
 n1=$(grep '"nodes"' res/summary.json); n2=$(grep '"nodes"' res2/summary.json)

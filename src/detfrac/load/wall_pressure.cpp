@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "detfrac/core/errors.hpp"
 
@@ -91,6 +92,13 @@ class CjTzPressure final : public WallPressure {
 // CSV: header "z_m,<t0>,<t1>,..." then one row per station: z, p(z, t0), p(z, t1), ... (Pa).
 class TablePressure final : public WallPressure {
  public:
+  explicit TablePressure(PressureTable t)
+      : file_(std::move(t.description)), z_(std::move(t.z_m)), t_(std::move(t.t_s)), p_(std::move(t.p_Pa)) {
+    if (z_.size() < 2 || t_.size() < 2 || p_.size() != z_.size() * t_.size() ||
+        !std::is_sorted(z_.begin(), z_.end()) || !std::is_sorted(t_.begin(), t_.end()))
+      throw NumericalError(
+          fmt::format("{}: the p(z, t) table needs at least 2 increasing stations and times", file_));
+  }
   explicit TablePressure(const std::string& file) : file_(file) {
     std::ifstream in(file);
     if (!in) throw InputError(fmt::format("load.file: cannot read '{}'", file));
@@ -156,7 +164,11 @@ class TablePressure final : public WallPressure {
 
 }  // namespace
 
-std::unique_ptr<WallPressure> make_wall_pressure(const Case& c) {
+std::unique_ptr<WallPressure> make_table_pressure(PressureTable table) {
+  return std::make_unique<TablePressure>(std::move(table));
+}
+
+std::unique_ptr<WallPressure> make_wall_pressure(const Case& c, const PressureTable* gas) {
   switch (c.load.source) {
     case LoadSource::none:
       return std::make_unique<NoPressure>();
@@ -171,10 +183,10 @@ std::unique_ptr<WallPressure> make_wall_pressure(const Case& c) {
     case LoadSource::table:
       return std::make_unique<TablePressure>(c.load.file);
     case LoadSource::gas:
+      if (gas) return make_table_pressure(*gas);
       break;
   }
-  throw InputError(
-      "load.source = \"gas\" needs the gas solver (issue 5), which this build does not have yet");
+  throw std::logic_error("load.source = \"gas\": the gas run's p(z, t) table was not passed to the load");
 }
 
 }  // namespace detfrac::load

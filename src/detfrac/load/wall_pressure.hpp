@@ -10,6 +10,11 @@
 //           `ignition_distance` upstream of z = 0 and the front reaches z = 0 at t = 0, so a station at
 //           distance x = ignition_distance + z from the closed end sees t_ign = t + ignition_distance/U.
 //   table   CSV p(z, t) on a rectangular grid, bilinear in between (gas runs; load.file)
+//   gas     the same bilinear table, in memory, from the rigid-tube gas run (gas/stage.hpp). It follows
+//           the cj_tz conventions: the wall carries the overpressure p − p0, and solid time t = 0 is the
+//           moment the gas front reaches the specimen's upstream end z = 0 (gas time t_gas = t + t_arrival,
+//           z = x − gas.driver_length). The run writes the same table as gas_pressure.csv, so
+//           `load.source = "table"` with that file reproduces the load.
 #pragma once
 #include <memory>
 #include <string>
@@ -37,6 +42,14 @@ struct CjTaylor {
   double pressure_Pa(double x_m, double t_s) const;
 };
 
-std::unique_ptr<WallPressure> make_wall_pressure(const Case& c);
+// A rectangular p(z, t) table: p_Pa[k * t_s.size() + j] at station z_m[k], time t_s[j] (both increasing).
+struct PressureTable {
+  std::vector<double> z_m, t_s, p_Pa;
+  std::string description;
+};
+std::unique_ptr<WallPressure> make_table_pressure(PressureTable table);
+
+// `gas` (load.source = "gas") needs the table of the gas run; every other source ignores it.
+std::unique_ptr<WallPressure> make_wall_pressure(const Case& c, const PressureTable* gas = nullptr);
 
 }  // namespace detfrac::load

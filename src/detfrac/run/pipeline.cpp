@@ -11,6 +11,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <ostream>
 #include <regex>
 #include <stdexcept>
@@ -19,6 +20,7 @@
 #include "detfrac/core/errors.hpp"
 #include "detfrac/core/progress.hpp"
 #include "detfrac/core/version.hpp"
+#include "detfrac/gas/stage.hpp"
 #include "detfrac/io/atomic_file.hpp"
 #include "detfrac/io/csv.hpp"
 #include "detfrac/io/vtu.hpp"
@@ -50,7 +52,6 @@ void require_supported(const Case& c) {
   auto missing = [](const std::string& key, const std::string& what, int issue) {
     throw InputError(fmt::format("{}: {} is not in this build yet (issue {})", key, what, issue));
   };
-  if (c.load.source == LoadSource::gas) missing("load.source", "the gas-dynamics load \"gas\"", 5);
   if (c.fracture.enabled) missing("fracture.enabled", "fracture", 6);
   if (c.load.source == LoadSource::table && c.load.file.empty())
     throw InputError("load.file: load.source = \"table\" needs a CSV file (load.file = \"p_zt.csv\")");
@@ -127,8 +128,12 @@ void print_derived(const Case& c, const Setup& s, std::ostream& os) {
   fmt::print(os, "wave speed             dilatational c_d = {:.1f} m/s; layer transit dr/c_d = {:.3g} ns\n",
              cd, 1e9 * lat.dr_m / cd);
   fmt::print(os, "mass                   {:.6g} kg\n", vsum * c.material.density_kg_m3);
-  const auto load = load::make_wall_pressure(c);
+  // `check` does not run the gas: a zero table stands in for its p(z, t) (the solid's figures need a load).
+  const load::PressureTable no_gas{
+      {0, c.tube.length_m}, {0, 1}, {0, 0, 0, 0}, "gas run (made by `detfrac run`)"};
+  const auto load = load::make_wall_pressure(c, &no_gas);
   fmt::print(os, "load                   {}\n", load->describe());
+  if (c.load.source == LoadSource::gas) gas::print_gas_derived(c, os);
   if (c.load.source == LoadSource::cj_tz) {
     const load::CjTaylor cj{c.load.cj_speed_m_s, c.load.cj_pressure_Pa, c.load.gamma,
                             c.load.initial_pressure_Pa};
@@ -213,14 +218,42 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
 
 }  // namespace
 
+int run_gas_only(const Case& c, const std::string& resolved_toml, const RunOptions& opt) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const gas::GasOutcome g = gas::run_gas(c);
+  fs::create_directories(opt.out_dir);
+  io::write_text_file(opt.out_dir / "resolved.toml", resolved_toml);
+  gas::write_gas_outputs(g, opt.out_dir);
+  nlohmann::ordered_json j;
+  j["version"] = version();
+  j["git_hash"] = git_hash();
+  j["case"] = c.meta.name;
+  j["steps"] = g.result.steps;
+  j["t_end_s"] = g.result.history_t_s.empty() ? 0.0 : g.result.history_t_s.back();
+  j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  j["threads"] = opt.threads;
+  gas::add_gas_summary(g, j);
+  io::write_text_file(opt.out_dir / "summary.json", j.dump(2) + "\n");
+  if (make_gas_pictures(opt.out_dir)) spdlog::info("pictures made in {}", opt.out_dir.string());
+  spdlog::info("results in {}", fs::absolute(opt.out_dir).lexically_normal().string());
+  return kExitOk;
+}
+
 int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& opt) {
+  if (c.gas.only) return run_gas_only(c, resolved_toml, opt);
   const auto wall_start = std::chrono::steady_clock::now();
   PhaseTimers timers;
+  // load.source = "gas": the rigid-tube detonation runs first; its p(z, t) is the solid's load.
+  std::optional<gas::GasOutcome> gas_run;
+  if (c.load.source == LoadSource::gas) {
+    auto t = timers.scope("gas");
+    gas_run = gas::run_gas(c);
+  }
   Setup s = build_setup(c, timers);
   const std::size_t n = s.tube.size();
   spdlog::info("{}: {} particles, {} links; {} particles on the linear basis", c.meta.name, n,
                s.neighbours.links(), s.shapes.linear_fallbacks);
-  const auto load = load::make_wall_pressure(c);
+  const auto load = load::make_wall_pressure(c, gas_run ? &gas_run->table : nullptr);
   solid::Solid sol(c, s.tube, s.neighbours, s.shapes, *load);
   const solid::ProbeSet probes(c, s.tube.position_m, s.cyl, s.tube.volume_m3, s.support);
   double dt_crit = 0;
@@ -239,6 +272,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   // Only now, with a valid deck and a working set-up, is anything written.
   fs::create_directories(opt.out_dir);
   io::write_text_file(opt.out_dir / "resolved.toml", resolved_toml);
+  if (gas_run) gas::write_gas_outputs(*gas_run, opt.out_dir);
 
   io::PvdSeries pvd(opt.out_dir / "particles.pvd");
   io::CsvTable history({"time_s", "kinetic_J", "strain_energy_J", "internal_work_J", "external_work_J",
@@ -353,6 +387,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
                       {"peak_time_s", peak_time[k]}};
     }
   }
+  if (gas_run) gas::add_gas_summary(*gas_run, j);
   auto& tj = j["timers_s"];
   for (const auto& name : timers.names()) tj[name] = timers.seconds(name);
   io::write_text_file(opt.out_dir / "summary.json", j.dump(2) + "\n");
@@ -360,6 +395,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   {
     auto t = timers.scope("pictures");
     if (make_pictures(opt.out_dir)) spdlog::info("pictures made in {}", opt.out_dir.string());
+    if (gas_run && make_gas_pictures(opt.out_dir))
+      spdlog::info("gas pictures made in {}", opt.out_dir.string());
   }
   for (const auto& name : timers.names()) spdlog::info("  {:<20} {:9.3f} s", name, timers.seconds(name));
   spdlog::info("{} steps, node-steps/s = {:.4g}, energy balance error max {:.2e}", sol.steps(),

@@ -36,7 +36,9 @@ struct RunOptions {
   int threads = 1;
 };
 
-// `detfrac run`: returns the exit code. The deck has been validated by the caller.
+// `detfrac run`: returns the exit code. The deck has been validated by the caller. With gas.only the
+// rigid-tube detonation alone runs (run_gas_only); with load.source = "gas" it runs before the solid.
+int run_gas_only(const Case& c, const std::string& resolved_toml, const RunOptions& opt);
 int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& opt);
 
 // `detfrac bench`: an intact Chao tube of about `nodes` particles, `steps` explicit steps under a uniform

@@ -8,24 +8,36 @@
 
 namespace detfrac::run {
 
-bool make_pictures(const std::filesystem::path& out_dir) {
+namespace {
+
+bool run_script(const char* script_name, const std::filesystem::path& out_dir, const char* log_name) {
   namespace fs = std::filesystem;
   const fs::path python = "/usr/bin/python3";
-  const fs::path script = fs::path(DETFRAC_SOURCE_DIR) / "scripts/plots/report.py";
+  const fs::path script = fs::path(DETFRAC_SOURCE_DIR) / "scripts/plots" / script_name;
   if (!fs::exists(python) || !fs::exists(script)) {
     spdlog::warn("pictures skipped: {} or {} not found", python.string(), script.string());
     return false;
   }
   const std::string cmd = fmt::format("'{}' '{}' '{}' >'{}' 2>&1", python.string(), script.string(),
-                                      out_dir.string(), (out_dir / "report.log").string());
+                                      out_dir.string(), (out_dir / log_name).string());
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
     spdlog::warn(
         "pictures failed (exit {}); see {} (is python3-matplotlib installed? scripts/install_deps.sh)", rc,
-        (out_dir / "report.log").string());
+        (out_dir / log_name).string());
     return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool make_pictures(const std::filesystem::path& out_dir) {
+  return run_script("report.py", out_dir, "report.log");
+}
+
+bool make_gas_pictures(const std::filesystem::path& out_dir) {
+  return run_script("gas.py", out_dir, "gas_report.log");
 }
 
 }  // namespace detfrac::run

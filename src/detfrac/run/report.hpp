@@ -6,4 +6,6 @@
 namespace detfrac::run {
 // Returns true when the pictures were made.
 bool make_pictures(const std::filesystem::path& out_dir);
+// The gas run's pictures (scripts/plots/gas.py): notch pressure history with the CJ–Taylor curve, x–t.
+bool make_gas_pictures(const std::filesystem::path& out_dir);
 }  // namespace detfrac::run
