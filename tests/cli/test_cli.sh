@@ -49,6 +49,7 @@ done
 ls -a res | grep -q '\.tmp' && { echo "FAIL: temporary files left in res/"; fail=1; }
 # Gas: a gas-only case checks and runs (coarse and short here), an uncalibrated fill is refused with exit 2.
 expect 0 "model CJ state" check "$src/cases/detonation_100kPa.toml"
+expect 2 "gas.cfl" check "$src/cases/detonation_100kPa.toml" --set gas.cfl=0.4
 expect 2 "gas.initial_pressure" check "$src/cases/detonation_100kPa.toml" --set 'gas.initial_pressure="50 kPa"'
 expect 0 "results in" run "$src/cases/detonation_100kPa.toml" --out gasres --set 'gas.resolution="5 mm"' \
   --set 'gas.end_time="1.2 ms"'

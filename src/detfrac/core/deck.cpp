@@ -346,17 +346,20 @@ std::vector<KeySpec> build_schema() {
   s.push_back(quantity("gas.driver_length", length(), "\"1.52 m\"", non_negative(),
                        "Length of the detonation tube upstream of the specimen (Chao: 1.52 m).",
                        [](Case& c, double v) { c.gas.driver_length_m = v; }));
-  s.push_back(boolean("gas.only", "false",
-                      "Gas-only run: the detonation in the rigid tube (gas.driver_length + tube.length) with its "
-                      "outputs and pictures, no solid. With `false` the gas runs only when `load.source = "
-                      "\"gas\"`.",
-                      [](Case& c, bool v) { c.gas.only = v; }));
+  s.push_back(
+      boolean("gas.only", "false",
+              "Gas-only run: the detonation in the rigid tube (gas.driver_length + tube.length) with its "
+              "outputs and pictures, no solid. With `false` the gas runs only when `load.source = "
+              "\"gas\"`.",
+              [](Case& c, bool v) { c.gas.only = v; }));
   s.push_back(quantity("gas.resolution", length(), "\"1 mm\"", left_open(0.0, 0.1),
                        "Cell size (finite_volume) or initial particle spacing (particles).",
                        [](Case& c, double v) { c.gas.resolution_m = v; }));
-  s.push_back(real("gas.cfl", "0.8", left_open(0.0, 1.0),
-                   "Courant number: the fastest wave crosses this fraction of a cell or particle per step.",
-                   [](Case& c, double v) { c.gas.cfl = v; }));
+  s.push_back(real(
+      "gas.cfl", "0.8", left_open(0.0, 1.0),
+      "Courant number: the fastest wave crosses this fraction of a cell or particle per step (particles with "
+      "cv_burn: 0.6-0.85 only, docs/theory.md).",
+      [](Case& c, double v) { c.gas.cfl = v; }));
   s.push_back(quantity("gas.ignition_length", length(), "\"20 mm\"", positive(),
                        "Length of the hot, high-pressure region at the closed end that starts the detonation "
                        "(burnt gas at the fill density).",
@@ -364,21 +367,24 @@ std::vector<KeySpec> build_schema() {
   s.push_back(real("gas.ignition_pressure_factor", "1.0", closed(0.1, 10.0),
                    "Pressure of the ignition region in multiples of the model's p_CJ.",
                    [](Case& c, double v) { c.gas.ignition_pressure_factor = v; }));
-  s.push_back(real("gas.burn_threshold", "2.0", closed(1.0, 10.0),
-                   "cv_burn: burn only where p exceeds this multiple of the fill pressure (weak pre-compression "
-                   "must not start burning; methods.md 3.2).",
-                   [](Case& c, double v) { c.gas.burn_threshold = v; }));
-  s.push_back(real("gas.activation_energy", "25", closed(0.0, 100.0),
-                   "arrhenius: E_A of exp(-E_A rho/p) in units of p0/rho0 of the fill (Henrick et al.: 25-28).",
-                   [](Case& c, double v) { c.gas.activation_energy = v; }));
+  s.push_back(
+      real("gas.burn_threshold", "2.0", closed(1.0, 10.0),
+           "cv_burn: burn only where p exceeds this multiple of the fill pressure (weak pre-compression "
+           "must not start burning; methods.md 3.2).",
+           [](Case& c, double v) { c.gas.burn_threshold = v; }));
+  s.push_back(
+      real("gas.activation_energy", "25", closed(0.0, 100.0),
+           "arrhenius: E_A of exp(-E_A rho/p) in units of p0/rho0 of the fill (Henrick et al.: 25-28).",
+           [](Case& c, double v) { c.gas.activation_energy = v; }));
   s.push_back(quantity("gas.half_reaction_length", length(), "\"1 mm\"", positive(),
                        "arrhenius: distance behind the CJ shock where Y = 1/2 (steady ZND); sets the "
                        "pre-exponential k. Resolve it with 10-20 cells.",
                        [](Case& c, double v) { c.gas.half_reaction_length_m = v; }));
-  s.push_back(real("gas.gamma", "0", closed(0.0, 3.0),
-                   "Ratio of specific heats; 0 takes the one-gamma fit of C2H4 + 3 O2 (reference_data.md 2b, "
-                   "exact U_CJ and p_CJ). Otherwise > 1, and q is tuned to U_CJ unless gas.heat_release is set.",
-                   [](Case& c, double v) { c.gas.gamma = v; }));
+  s.push_back(
+      real("gas.gamma", "0", closed(0.0, 3.0),
+           "Ratio of specific heats; 0 takes the one-gamma fit of C2H4 + 3 O2 (reference_data.md 2b, "
+           "exact U_CJ and p_CJ). Otherwise > 1, and q is tuned to U_CJ unless gas.heat_release is set.",
+           [](Case& c, double v) { c.gas.gamma = v; }));
   s.push_back(quantity("gas.heat_release", specific_energy(), "\"0 J/kg\"", non_negative(),
                        "Heat release q; 0 takes the mixture fit.",
                        [](Case& c, double v) { c.gas.heat_release_J_kg = v; }));
@@ -760,6 +766,17 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
     v.error(at("gas.gamma"), "gas.gamma",
             fmt::format("{} is not a ratio of specific heats; allowed: 0 (the mixture fit) or (1, 3]",
                         format_number(c.gas.gamma)));
+  // Measured (docs/theory.md §8): the sharp particle front burns completely under the Mader burn only when a
+  // step compresses a parcel far enough; below 0.6 it runs as a weak, partly burnt wave, above 0.85 it
+  // overshoots.
+  if (c.gas.solver == GasSolver::particles && c.gas.reaction == Reaction::cv_burn &&
+      (c.gas.cfl < 0.6 || c.gas.cfl > 0.85))
+    v.error(
+        at("gas.cfl"), "gas.cfl",
+        fmt::format("{} with gas.solver = \"particles\" and gas.reaction = \"cv_burn\"; allowed: [0.6, 0.85] "
+                    "(outside it the sharp particle front burns incompletely or overshoots; docs/theory.md "
+                    "\"Gas dynamics\"), or use gas.solver = \"finite_volume\"",
+                    format_number(c.gas.cfl)));
   if (c.gas.ignition_length_m < 2 * c.gas.resolution_m)
     v.error(at("gas.ignition_length"), "gas.ignition_length",
             fmt::format("{} m spans fewer than 2 cells of gas.resolution = {} m; allowed: >= {} m",
@@ -1099,7 +1116,9 @@ std::string markdown_reference() {
   o << "\nCross-field rules: the notch must be no deeper than the wall, shorter than the tube and inside it; "
        "the spacing must "
        "leave at least 8 particles around and 4 along the tube; probes must lie in the wall and have unique "
-       "names.\n";
+       "names; with gas.solver = \"particles\" and gas.reaction = \"cv_burn\", gas.cfl must lie in [0.6, "
+       "0.85]; "
+       "gas.ignition_length must span at least 2 cells; gas.gamma is 0 or above 1.\n";
   return o.str();
 }
 
