@@ -16,6 +16,10 @@ using Eigen::Matrix3d;
 
 // exp(200) ≈ 7e86: far beyond any physical overstress, yet products with moduli and Δt stay finite.
 constexpr double kMaxLogRateRatio = 200.0;
+// Below exp(−230) ≈ 1e-100 the rate is zero for any run (ε̄ < 1e-100 per second at ε̇0 = 1): returning 0
+// there skips the flow terms for the elastic majority of particles and keeps exp() out of its slow
+// underflow path, which profiling showed costing as much as the rest of libm.
+constexpr double kMinLogRateRatio = -230.0;
 // Keeps g > 0 when the softening laws are extrapolated far beyond their fitted range.
 constexpr double kMinSofteningFactor = 1e-3;
 
@@ -93,13 +97,14 @@ Viscoplastic::Flow Viscoplastic::flow(double eqps, double T_K) const {
 
   double phi = 1, dphi_dT = 0;
   if (p_.softening_delta != 0) {
-    const double ex = std::exp(std::min(dT / p_.softening_kappa_K, 50.0));
+    // exp(0) = 1 exactly: most particles never heat, so skip the call for them.
+    const double ex = dT != 0 ? std::exp(std::min(dT / p_.softening_kappa_K, 50.0)) : 1.0;
     phi = 1 - p_.softening_delta * (ex - 1);
     dphi_dT = -p_.softening_delta * ex / p_.softening_kappa_K;
     if (phi < kMinSofteningFactor) phi = kMinSofteningFactor, dphi_dT = 0;
   }
 
-  const double hard = std::pow(1 + e / eps0, N);
+  const double hard = e > 0 ? std::pow(1 + e / eps0, N) : 1.0;  // pow is the costliest call of the update
   const double g = s0 * hard * phi;
   return {g, g * N / (eps0 + e), hard * (ds0_dT * phi + s0 * dphi_dT)};
 }
@@ -107,6 +112,7 @@ Viscoplastic::Flow Viscoplastic::flow(double eqps, double T_K) const {
 double Viscoplastic::power_law(double sigma_bar_Pa, double g_Pa) const {
   if (!(sigma_bar_Pa > 0)) return 0;
   const double x = std::min(p_.rate_sensitivity * std::log(sigma_bar_Pa / g_Pa), kMaxLogRateRatio);
+  if (x < kMinLogRateRatio) return 0;
   return p_.reference_strain_rate * std::exp(x);
 }
 
