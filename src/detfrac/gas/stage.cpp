@@ -33,6 +33,12 @@ GasOutcome run_gas(const Case& c) {
       "to x/t = {:.1f} m/s; front at z = 0 at t_gas = {:.5g} s",
       r.steps, r.wall_s, g.figures.front_speed_m_s, g.figures.peak_pressure_Pa, g.figures.plateau_pressure_Pa,
       g.figures.plateau_end_speed_m_s, r.arrival_t_s);
+  if (!(g.figures.front_speed_m_s > 0.9 * g.setup.mix.cj.U_m_s))
+    spdlog::warn(
+        "gas: the front runs at {:.1f} m/s, below 0.9 U_CJ = {:.1f} m/s: the detonation did not establish "
+        "(arrhenius needs a stronger ignition, e.g. gas.ignition_pressure_factor = 3 over ~10 half-reaction "
+        "lengths)",
+        g.figures.front_speed_m_s, 0.9 * g.setup.mix.cj.U_m_s);
   if (!c.gas.only && c.load.source == LoadSource::gas) {
     if (r.arrival_t_s < 0 || r.table_t_s.size() < 2)
       throw NumericalError(
@@ -47,10 +53,9 @@ GasOutcome run_gas(const Case& c) {
   for (double tt : r.table_t_s) t.t_s.push_back(tt - t0);
   t.p_Pa.reserve(r.table_p_Pa.size());
   for (double p : r.table_p_Pa) t.p_Pa.push_back(p - s.p0_Pa);
-  t.description = fmt::format("gas run ({}, {}; {} stations x {} times, overpressure)",
+  t.description = fmt::format("gas run ({}, {}, overpressure)",
                               s.scheme == Scheme::finite_volume ? "finite_volume" : "particles",
-                              s.reaction.kind == ReactionKind::cv_burn ? "cv_burn" : "arrhenius",
-                              t.z_m.size(), t.t_s.size());
+                              s.reaction.kind == ReactionKind::cv_burn ? "cv_burn" : "arrhenius");
   return g;
 }
 
