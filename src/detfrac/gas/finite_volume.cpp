@@ -9,25 +9,6 @@
 #include "detfrac/gas/riemann.hpp"
 
 namespace detfrac::gas {
-namespace {
-
-double minmod(double a, double b) {
-  return a * b <= 0 ? 0.0 : (std::abs(a) < std::abs(b) ? a : b);
-}
-
-Prim ghost(const BoundaryCondition& bc, const Prim& inside) {
-  switch (bc.kind) {
-    case Boundary::wall:
-      return {inside.rho, -inside.u, inside.p, inside.Y};
-    case Boundary::inflow:
-      return bc.state;
-    case Boundary::transmissive:
-      break;
-  }
-  return inside;
-}
-
-}  // namespace
 
 FiniteVolume::FiniteVolume(const Problem& problem) : pb_(problem) {
   const auto n = static_cast<std::size_t>(pb_.cells);
@@ -58,10 +39,10 @@ void FiniteVolume::transport(double dt) {
   const std::size_t n = U_.size();
   const Eos& eos = pb_.eos;
   for (std::size_t i = 0; i < n; ++i) W_[i + 2] = eos.to_prim(U_[i]);
-  W_[1] = ghost(pb_.left, W_[2]);
-  W_[0] = ghost(pb_.left, W_[3]);
-  W_[n + 2] = ghost(pb_.right, W_[n + 1]);
-  W_[n + 3] = ghost(pb_.right, W_[n]);
+  W_[1] = outside_state(pb_.left, W_[2]);
+  W_[0] = outside_state(pb_.left, W_[3]);
+  W_[n + 2] = outside_state(pb_.right, W_[n + 1]);
+  W_[n + 3] = outside_state(pb_.right, W_[n]);
   const double lam = dt / dx_;
   for (std::size_t i = 1; i <= n + 2; ++i) {
     const Prim& a = W_[i - 1];

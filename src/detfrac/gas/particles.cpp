@@ -10,13 +10,6 @@
 #include "detfrac/gas/riemann.hpp"
 
 namespace detfrac::gas {
-namespace {
-
-double minmod(double a, double b) {
-  return a * b <= 0 ? 0.0 : (std::abs(a) < std::abs(b) ? a : b);
-}
-
-}  // namespace
 
 Particles::Particles(const Problem& problem) : pb_(problem) {
   const auto n = static_cast<std::size_t>(pb_.cells);
@@ -68,12 +61,7 @@ void Particles::faces(const std::vector<double>& xf, const std::vector<double>& 
           "lower gas.cfl",
           i, 0.5 * (xf[i] + xf[i + 1]), t_, steps_));
   }
-  auto mirror = [](const Prim& w) { return Prim{w.rho, -w.u, w.p, w.Y}; };
-  // Neighbour states beyond the ends, for slopes and boundary faces.
-  auto outside = [&](const BoundaryCondition& bc, const Prim& edge) {
-    return bc.kind == Boundary::wall ? mirror(edge) : bc.kind == Boundary::inflow ? bc.state : edge;
-  };
-  const Prim wl = outside(pb_.left, W_[0]), wr = outside(pb_.right, W_[n - 1]);
+  const Prim wl = outside_state(pb_.left, W_[0]), wr = outside_state(pb_.right, W_[n - 1]);
   // Face values of particle i: W_i ∓ σ_i m_i/2, σ the limited slope per unit mass.
   auto face_values = [&](std::size_t i, Prim& lo, Prim& hi) {
     lo = hi = W_[i];
@@ -98,7 +86,7 @@ void Particles::faces(const std::vector<double>& xf, const std::vector<double>& 
       ustar_[0] = prev_lo.u;
       smax_[0] = eos.sound_speed(prev_lo);
     } else {
-      const WaveFan f = hllc_fan(eos, outside(pb_.left, prev_lo), prev_lo);
+      const WaveFan f = hllc_fan(eos, outside_state(pb_.left, prev_lo), prev_lo);
       pstar_[0] = f.pstar;
       ustar_[0] = pb_.left.kind == Boundary::wall ? 0.0 : f.Sstar;
       smax_[0] = std::max(std::abs(f.SL - f.Sstar), std::abs(f.SR - f.Sstar));
@@ -119,7 +107,7 @@ void Particles::faces(const std::vector<double>& xf, const std::vector<double>& 
       ustar_[n] = prev_hi.u;
       smax_[n] = eos.sound_speed(prev_hi);
     } else {
-      const WaveFan f = hllc_fan(eos, prev_hi, outside(pb_.right, prev_hi));
+      const WaveFan f = hllc_fan(eos, prev_hi, outside_state(pb_.right, prev_hi));
       pstar_[n] = f.pstar;
       ustar_[n] = pb_.right.kind == Boundary::wall ? 0.0 : f.Sstar;
       smax_[n] = std::max(std::abs(f.SL - f.Sstar), std::abs(f.SR - f.Sstar));

@@ -11,6 +11,7 @@
 // Both apply the reaction by Strang splitting S_R(Δt/2) H(Δt) S_R(Δt/2) (methods.md §3.3).
 // Boundaries: wall (reflective, u = 0), transmissive (zero-gradient outflow), inflow (a fixed state).
 #pragma once
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -25,6 +26,17 @@ struct BoundaryCondition {
   Boundary kind = Boundary::transmissive;
   Prim state{1, 0, 1, 1};  // for inflow
 };
+
+// The state just outside a boundary: mirrored (wall), copied (transmissive) or the fixed inflow state.
+inline Prim outside_state(const BoundaryCondition& bc, const Prim& edge) {
+  if (bc.kind == Boundary::wall) return {edge.rho, -edge.u, edge.p, edge.Y};
+  return bc.kind == Boundary::inflow ? bc.state : edge;
+}
+
+// The minmod limiter of two one-sided differences (Toro §13.8): zero at extrema, else the smaller.
+inline double minmod(double a, double b) {
+  return a * b <= 0 ? 0.0 : (std::abs(a) < std::abs(b) ? a : b);
+}
 
 enum class Scheme { particles, finite_volume };
 
