@@ -228,10 +228,18 @@ int run_gas_only(const Case& c, const std::string& resolved_toml, const RunOptio
   j["version"] = version();
   j["git_hash"] = git_hash();
   j["case"] = c.meta.name;
+  // The DESIGN.md keys, for a gas-only run: the nodes are the gas cells or particles, the links their
+  // interfaces, dt_s the mean step.
+  const double t_end = g.result.history_t_s.empty() ? 0.0 : g.result.history_t_s.back();
+  j["nodes"] = g.result.cells;
+  j["links"] = std::max(0, g.result.cells - 1);
   j["steps"] = g.result.steps;
-  j["t_end_s"] = g.result.history_t_s.empty() ? 0.0 : g.result.history_t_s.back();
+  j["dt_s"] = g.result.steps > 0 ? t_end / static_cast<double>(g.result.steps) : 0.0;
+  j["t_end_s"] = t_end;
   j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  j["threads"] = opt.threads;
+  j["threads"] = 1;  // the 1D gas solvers are serial
+  j["node_steps_per_s"] =
+      g.result.wall_s > 0 ? g.result.cells * static_cast<double>(g.result.steps) / g.result.wall_s : 0.0;
   gas::add_gas_summary(g, j);
   io::write_text_file(opt.out_dir / "summary.json", j.dump(2) + "\n");
   if (make_gas_pictures(opt.out_dir)) spdlog::info("pictures made in {}", opt.out_dir.string());
