@@ -38,7 +38,8 @@ TubeResult run_tube(const TubeSpec& s) {
   const double pth = s.p0_Pa + 0.5 * (s.cj.p_Pa - s.p0_Pa);
   const double station_gap = s.station_x_m.size() > 1 ? s.station_x_m[1] - s.station_x_m[0] : dx;
   const double record_from_x = s.station_x_m.empty() ? 0 : s.station_x_m.front() - 3 * station_gap - 3 * dx;
-  std::vector<double> row;
+  std::vector<double> row, st_prev, st_cur;
+  double t_prev = 0;
   double next_record = -1, next_xt = 0, front_prev = 0;
   for (int i = 0; i < s.xt_points; ++i) r.xt_x_m.push_back((i + 0.5) * s.length_m / s.xt_points);
   auto sample = [&]() {
@@ -55,10 +56,22 @@ TubeResult run_tube(const TubeSpec& s) {
     for (std::size_t i = 0; i < solver->size(); ++i)
       if (solver->x(i) >= r.fit_start_x_m) r.peak_p_Pa = std::max(r.peak_p_Pa, solver->w(i).p);
     if (!s.station_x_m.empty() && next_record < 0 && xf >= record_from_x) next_record = t;
-    if (next_record >= 0 && t >= next_record - 1e-12 * s.record_interval_s) {
-      r.table_t_s.push_back(t);
-      for (double xs : s.station_x_m) row.push_back(solver->pressure_at(xs));
-      next_record += s.record_interval_s;
+    if (next_record >= 0) {
+      // Rows at exactly uniform times (linear in time between the steps around each), so the load's
+      // lookup can index the table directly.
+      st_cur.clear();
+      for (double xs : s.station_x_m) st_cur.push_back(solver->pressure_at(xs));
+      while (next_record <= t + 1e-9 * s.record_interval_s) {
+        const double f = st_prev.empty() || t <= t_prev
+                             ? 1.0
+                             : std::clamp((next_record - t_prev) / (t - t_prev), 0.0, 1.0);
+        r.table_t_s.push_back(next_record);
+        for (std::size_t k = 0; k < st_cur.size(); ++k)
+          row.push_back(st_prev.empty() ? st_cur[k] : st_prev[k] + f * (st_cur[k] - st_prev[k]));
+        next_record = r.table_t_s.front() + static_cast<double>(r.table_t_s.size()) * s.record_interval_s;
+      }
+      std::swap(st_prev, st_cur);
+      t_prev = t;
     }
     if (t >= next_xt - 1e-12 * s.xt_interval_s) {
       r.xt_t_s.push_back(t);

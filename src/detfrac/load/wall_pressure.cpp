@@ -131,6 +131,16 @@ class TablePressure final : public WallPressure {
   }
   double pressure_Pa(double z, double t) const override {
     auto locate = [](const std::vector<double>& a, double v, std::size_t& i, double& f) {
+      // Uniform axes (the gas run's table) are indexed directly; others by bisection.
+      const double h = (a.back() - a.front()) / static_cast<double>(a.size() - 1);
+      if (v > a.front() && v < a.back()) {
+        const auto k = std::min(a.size() - 2, static_cast<std::size_t>((v - a.front()) / h));
+        if (a[k] <= v && v <= a[k + 1]) {
+          i = k;
+          f = (v - a[k]) / (a[k + 1] - a[k]);
+          return;
+        }
+      }
       if (v <= a.front()) {
         i = 0;
         f = 0;
