@@ -393,11 +393,14 @@ std::vector<KeySpec> build_schema() {
                        "time.end after the front enters the specimen; gas-only, until 1.2 x the plateau's "
                        "arrival at the notch station.",
                        [](Case& c, double v) { c.gas.end_time_s = v; }));
-  s.push_back(quantity("gas.station_spacing", length(), "\"2 mm\"", positive(),
-                       "Spacing of the wall-pressure stations along the specimen (the p(z, t) table).",
-                       [](Case& c, double v) { c.gas.station_spacing_m = v; }));
-  s.push_back(quantity("gas.record_interval", time(), "\"1 us\"", positive(),
-                       "Time between rows of the p(z, t) table.",
+  s.push_back(
+      quantity("gas.station_spacing", length(), "\"1 mm\"", positive(),
+               "Spacing of the wall-pressure stations along the specimen (the p(z, t) table; with 2 mm "
+               "and 1 us the bilinear table loses 5 % of the front's peak, with 1 mm and 0.5 us 0.1 %).",
+               [](Case& c, double v) { c.gas.station_spacing_m = v; }));
+  s.push_back(quantity("gas.record_interval", time(), "\"0.5 us\"", positive(),
+                       "Time between rows of the p(z, t) table; rows run from the front's arrival at z = 0 "
+                       "for time.end.",
                        [](Case& c, double v) { c.gas.record_interval_s = v; }));
   // [output]
   s.push_back(quantity("output.interval", time(), "\"10 us\"", positive(),

@@ -41,6 +41,9 @@ GasSetup gas_setup(const Case& c) {
   const int ns = std::max(2, static_cast<int>(std::ceil(c.tube.length_m / k.station_spacing_m - 1e-9)) + 1);
   for (int i = 0; i < ns; ++i) s.station_x_m.push_back(g.driver_m + c.tube.length_m * i / (ns - 1));
   s.record_interval_s = k.record_interval_s;
+  // The table covers the solid's window, time.end from the front's arrival at z = 0 (gas-only runs too,
+  // so the CSV stays the size of one solid run's load).
+  s.record_after_arrival_s = c.time.end_s + 2 * k.record_interval_s;
   s.arrival_x_m = g.driver_m;
   const double U = m.cj.U_m_s;
   const double c3 = taylor_zeldovich(m.cj, m.eos, m.p0_Pa).c3_m_s();

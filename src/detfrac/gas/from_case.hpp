@@ -5,6 +5,7 @@
 //   with the solid (load.source = "gas"): the run stops time.end (+2 record intervals) after the front
 //   passes z = 0, so the table covers the whole solid run;
 //   gas-only (gas.only): until gas.end_time, or 1.2 x the plateau's arrival x_notch/c3 at the notch.
+// In both the table's rows run from the front's arrival at z = 0 for time.end (the solid's window).
 #pragma once
 #include "detfrac/core/case.hpp"
 #include "detfrac/gas/cj.hpp"

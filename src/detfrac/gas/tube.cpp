@@ -56,7 +56,9 @@ TubeResult run_tube(const TubeSpec& s) {
     for (std::size_t i = 0; i < solver->size(); ++i)
       if (solver->x(i) >= r.fit_start_x_m) r.peak_p_Pa = std::max(r.peak_p_Pa, solver->w(i).p);
     if (!s.station_x_m.empty() && next_record < 0 && xf >= record_from_x) next_record = t;
-    if (next_record >= 0) {
+    const bool recording = r.arrival_t_s < 0 || next_record <= r.arrival_t_s + s.record_after_arrival_s +
+                                                                   1e-9 * s.record_interval_s;
+    if (next_record >= 0 && recording) {
       // Rows at exactly uniform times (linear in time between the steps around each), so the load's
       // lookup can index the table directly.
       st_cur.clear();

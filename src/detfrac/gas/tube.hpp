@@ -34,7 +34,8 @@ struct TubeSpec {
   double arrival_x_m = 0, after_arrival_s = std::numeric_limits<double>::infinity();
   std::vector<double> station_x_m;
   double record_interval_s = 1e-6;
-  double history_x_m = 0;  // the notch station
+  double record_after_arrival_s = std::numeric_limits<double>::infinity();  // table rows end this long after
+  double history_x_m = 0;                                                   // the notch station
   int xt_points = 400;
   double xt_interval_s = 5e-6;
 };
