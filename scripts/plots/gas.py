@@ -32,6 +32,10 @@ def main(out):
     ax.plot(1e3 * h["time_s"], 1e-6 * h["p_Pa"], lw=1.2, label=f"{g['solver']} ({g['reaction']})")
     ax.plot(1e3 * h["time_s"], 1e-6 * h["p_cj_tz_Pa"], "k--", lw=1.0, label="CJ–Taylor–Zel'dovich (model's CJ)")
     ax.axhline(1e-6 * g["tz_plateau_pressure_Pa"], color="0.6", lw=0.6, ls=":")
+    t_arr = g.get("notch_arrival_s", -1)
+    if t_arr > 0:  # from a little before the front reaches the station, as in the paper's Fig. 1
+        span = h["time_s"][-1] - t_arr
+        ax.set_xlim(1e3 * max(0.0, t_arr - max(0.15 * span, 2e-5)), 1e3 * h["time_s"][-1])
     ax.set_xlabel("time after ignition (ms)")
     ax.set_ylabel("pressure (MPa)")
     ax.set_title(

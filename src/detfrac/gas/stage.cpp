@@ -83,7 +83,7 @@ void write_gas_outputs(const GasOutcome& g, const std::filesystem::path& dir) {
     const double t0 = std::max(0.0, r.arrival_t_s);
     for (std::size_t k = 0; k < r.history_t_s.size(); ++k)
       h.add_row({r.history_t_s[k], r.history_t_s[k] - t0, r.history_p_Pa[k],
-                 tz.pressure_Pa(s.history_x_m, r.history_t_s[k])});
+                 tz.pressure_Pa(s.history_x_m, r.history_t_s[k] - g.figures.front_origin_t_s)});
     h.write(dir / "gas_history.csv");
   }
   {

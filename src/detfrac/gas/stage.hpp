@@ -5,8 +5,10 @@
 // p − p0 at z = x − gas.driver_length, in solid time t = t_gas − t_arrival, where t_arrival is the gas
 // time at which the front reaches z = 0 (interpolated on the front track).
 // Files: gas_pressure.csv (the load table, `load.source = "table"` format), gas_history.csv (the notch
-// station with the analytic CJ–Taylor–Zel'dovich curve of the model's CJ state), gas_front.csv,
-// gas_xt.csv (p on an x–t grid, for the picture), gas_profile.csv (p(x) when the plateau was measured).
+// station with the analytic CJ–Taylor–Zel'dovich curve of the model's CJ state, its origin at the fitted
+// front track's virtual origin, a few µs before t = 0 because the ignition region starts the front ahead),
+// gas_front.csv, gas_xt.csv (p on an x–t grid, for the picture), gas_profile.csv (p(x) when the plateau was
+// measured).
 #pragma once
 #include <filesystem>
 #include <iosfwd>
