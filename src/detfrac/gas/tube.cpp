@@ -47,9 +47,13 @@ TubeResult run_tube(const TubeSpec& s) {
     const double xf = solver->front_position(pth);
     r.front_t_s.push_back(t);
     r.front_x_m.push_back(xf);
-    if (r.arrival_t_s < 0 && xf >= s.arrival_x_m && t > 0)
-      r.arrival_t_s = t - (t - r.front_t_s[r.front_t_s.size() - 2]) * (xf - s.arrival_x_m) /
-                              std::max(xf - front_prev, 1e-300);
+    if (r.arrival_t_s < 0 && xf >= s.arrival_x_m) {
+      // Interpolated between this sample and the last; at once if the ignition region already reaches it.
+      const std::size_t n = r.front_t_s.size();
+      r.arrival_t_s = n < 2 || xf <= front_prev
+                          ? t
+                          : t - (t - r.front_t_s[n - 2]) * (xf - s.arrival_x_m) / (xf - front_prev);
+    }
     front_prev = xf;
     r.history_t_s.push_back(t);
     r.history_p_Pa.push_back(solver->pressure_at(s.history_x_m));
