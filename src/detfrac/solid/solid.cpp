@@ -3,9 +3,11 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 
@@ -32,9 +34,11 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   f_int_.assign(n, Eigen::Vector3d::Zero());
   f_ext_.assign(n, Eigen::Vector3d::Zero());
   F_.assign(n, Eigen::Matrix3d::Identity());
-  VP_.assign(n, Eigen::Matrix3d::Zero());
-  VcR_.assign(n, Eigen::Vector3d::Zero());
+  P_.assign(n, Eigen::Matrix3d::Zero());
+  cR_.assign(n, Eigen::Vector3d::Zero());
+  u_.assign(n, Eigen::Vector3d::Zero());
   volume_ = tube.volume_m3;
+  refresh_hot_tables();
   mass_.resize(n);
   for (std::size_t i = 0; i < n; ++i) mass_[i] = c.material.density_kg_m3 * volume_[i];
   inner_ = tube.inner;
@@ -71,6 +75,27 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   save_good_state();
 }
 
+void Solid::refresh_hot_tables() {
+  const std::size_t n = X_.size();
+  const auto& off = nbrs_.offset;
+  const auto& idx = nbrs_.index;
+  kin_.resize(shapes_.N.size());
+  frc_.resize(shapes_.N.size());
+  b_.assign(n, Eigen::Vector3d::Zero());
+#pragma omp parallel for schedule(static)
+  for (std::size_t j = 0; j < n; ++j) {
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (auto k = off[j]; k < off[j + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const double VI = volume_[static_cast<std::size_t>(idx[uk])];
+      kin_[uk] << static_cast<float>(shapes_.N[uk]), shapes_.dN[uk].cast<float>();
+      frc_[uk] << static_cast<float>(VI * shapes_.N_t[uk]), (VI * shapes_.dN_t[uk]).cast<float>();
+      b.noalias() += VI * shapes_.dN_t[uk];
+    }
+    b_[j] = b;
+  }
+}
+
 double Solid::mass_kg() const {
   double m = 0;
   for (double v : mass_) m += v;
@@ -79,7 +104,7 @@ double Solid::mass_kg() const {
 
 Eigen::Matrix3d Solid::cauchy_stress(std::size_t i) const {
   const double J = F_[i].determinant();
-  return VP_[i] * F_[i].transpose() / (J * volume_[i]);
+  return P_[i] * F_[i].transpose() / J;
 }
 
 double Solid::effective_stress_Pa(std::size_t i) const {
@@ -134,48 +159,65 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
   const std::size_t n = x.size();
   const auto& off = nbrs_.offset;
   const auto& idx = nbrs_.index;
-  const auto& dN = shapes_.dN;
-  const auto& N = shapes_.N;
-  const auto& Nt = shapes_.N_t;
-  const auto& dNt = shapes_.dN_t;
   std::int64_t bad = -1;
   double energy = 0;
   {
     std::optional<PhaseTimers::Scope> s;
     if (timers) s.emplace(*timers, "kinematics+material");
-#pragma omp parallel for schedule(static) reduction(+ : energy)
-    for (std::size_t i = 0; i < n; ++i) {
-      Eigen::Matrix3d F = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d xh = Eigen::Vector3d::Zero();
-      for (auto k = off[i]; k < off[i + 1]; ++k) {
-        const auto uk = static_cast<std::size_t>(k);
-        const Eigen::Vector3d& xj = x[static_cast<std::size_t>(idx[uk])];
-        F.noalias() += xj * dN[uk].transpose();
-        xh.noalias() += N[uk] * xj;
-      }
-      F_[i] = F;
-      Eigen::Matrix3d P;
-      bool ok = true;
-      double psi = 0;
-      if (!vp_ || mode == Mode::elastic_probe) {
-        ok = law_.first_piola(F, P);
-        if (ok) psi = law_.energy_density(F);
-      } else if (mode == Mode::advance) {
-        ok = vp_->update(F_committed_[i], F, dt_, vp_state_[i], P) == material::Viscoplastic::Status::ok;
-        if (ok) F_committed_[i] = F;
-      } else {
-        ok = F.determinant() > 0;
-        if (ok) P = vp_state_[i].tau * F.inverse().transpose();
-      }
-      if (!ok) {
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) u_[i] = x[i] - X_[i];
+#pragma omp for schedule(static) reduction(+ : energy)
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector3d ui = u_[i];
+        Eigen::Matrix3d H = Eigen::Matrix3d::Zero();  // ∇_X u
+        Eigen::Vector3d r = Eigen::Vector3d::Zero();  // u_I − Σ N_J u_J = −Σ N_J (u_J − u_I)
+        for (auto k = off[i]; k < off[i + 1]; ++k) {
+          const auto uk = static_cast<std::size_t>(k);
+          const Eigen::Vector4d a = kin_[uk].cast<double>();
+          const Eigen::Vector3d du = u_[static_cast<std::size_t>(idx[uk])] - ui;
+          H.noalias() += du * a.tail<3>().transpose();
+          r.noalias() -= a[0] * du;
+        }
+        const Eigen::Matrix3d F = Eigen::Matrix3d::Identity() + H;
+        F_[i] = F;
+        Eigen::Matrix3d P;
+        bool ok = true;
+        double psi = 0;
+        if (!vp_ || mode == Mode::elastic_probe) {
+          ok = law_.first_piola(F, P);
+          if (ok) psi = law_.energy_density(F);
+        } else if (mode == Mode::advance) {
+          ok = vp_->update(F_committed_[i], F, dt_, vp_state_[i], P) == material::Viscoplastic::Status::ok;
+          if (ok) F_committed_[i] = F;
+        } else {
+          ok = F.determinant() > 0;
+          if (ok) P = vp_state_[i].tau * F.inverse().transpose();
+        }
+        if (!ok && breaker_ && breaker_->damage(i) > 0) {
+          // A cracked particle whose remaining neighbours have turned it inside out is a fragment, not a
+          // blow-up: it carries no stress from now on and loses its last links (handle_fracture).
+          P.setZero();
+          screen_[i] = 2;
+          ok = true;
+        }
+        if (!ok) {
 #pragma omp critical
-        bad = static_cast<std::int64_t>(i);
-        P.setZero();
+          bad = static_cast<std::int64_t>(i);
+          P.setZero();
+        }
+        P_[i] = P;
+        cR_[i] = stab_c_ * r;
+        if (screen_Pa_ >= 0 && screen_[i] != 2) {
+          // Gershgorin: σ1 ≤ max_r (σ_rr + Σ_c≠r |σ_rc|), ~40 flops instead of an eigen-solve.
+          const Eigen::Matrix3d sig = P * F.transpose() / F.determinant();
+          const Eigen::Vector3d bound =
+              sig.diagonal() + sig.cwiseAbs().rowwise().sum() - sig.diagonal().cwiseAbs();
+          screen_[i] = bound.maxCoeff() >= screen_Pa_ && !breaker_->cracked(i);
+        }
+        energy += volume_[i] * (psi + 0.5 * stab_c_ * r.squaredNorm());
       }
-      VP_[i] = volume_[i] * P;
-      const Eigen::Vector3d r = x[i] - xh;
-      VcR_[i] = volume_[i] * stab_c_ * r;
-      energy += volume_[i] * (psi + 0.5 * stab_c_ * r.squaredNorm());
     }
   }
   strain_energy_ = energy;
@@ -190,15 +232,18 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
   {
     std::optional<PhaseTimers::Scope> s;
     if (timers) s.emplace(*timers, "forces");
-      // Gather: f_J = Σ_{I ∈ nbr(J)} (V_I P_I ∇N_J(X_I) − V_I c N_J(X_I) r_I) + V_J c r_J.
+      // Gather: f_J = Σ_{I ∈ nbr(J)} (V_I P_I ∇N_J(X_I) − V_I c N_J(X_I) r_I) + V_J c r_J, with P_J taken out
+      // of the sum (see solid.hpp) so that float weights round only the stress differences.
 #pragma omp parallel for schedule(static)
     for (std::size_t j = 0; j < n; ++j) {
-      Eigen::Vector3d f = VcR_[j];
+      const Eigen::Matrix3d Pj = P_[j];
+      Eigen::Vector3d f = Pj * b_[j] + volume_[j] * cR_[j];
       for (auto k = off[j]; k < off[j + 1]; ++k) {
         const auto uk = static_cast<std::size_t>(k);
         const auto I = static_cast<std::size_t>(idx[uk]);
-        f.noalias() += VP_[I] * dNt[uk];
-        f.noalias() -= Nt[uk] * VcR_[I];
+        const Eigen::Vector4d w = frc_[uk].cast<double>();
+        f.noalias() += (P_[I] - Pj) * w.tail<3>();
+        f.noalias() -= w[0] * cR_[I];
       }
       f_int[j] = f;
     }
@@ -221,6 +266,102 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
       f_ext[i] = -p * J * (F.inverse().transpose() * inner_normal_[k]) * inner_area_[k];
     }
   }
+}
+
+void Solid::attach_fracture(fracture::LinkBreaker* breaker, FractureCriterion criterion, double threshold_Pa,
+                            double critical_plastic_strain) {
+  breaker_ = breaker;
+  criterion_ = criterion;
+  fracture_threshold_Pa_ = threshold_Pa;
+  critical_plastic_strain_ = critical_plastic_strain;
+  screen_.assign(x_.size(), 0);
+  measure_.assign(x_.size(), -std::numeric_limits<double>::infinity());
+  // The plastic-strain criterion needs no stress screen: ε̄ is read directly.
+  screen_Pa_ = breaker && criterion == FractureCriterion::max_principal ? threshold_Pa : -1;
+  forces_current_ = false;
+}
+
+void Solid::refresh_rows(const std::vector<std::size_t>& rows) {
+  const auto& off = nbrs_.offset;
+  const auto& idx = nbrs_.index;
+  for (auto i : rows) {
+    for (auto k = off[i]; k < off[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      kin_[uk] << static_cast<float>(shapes_.N[uk]), shapes_.dN[uk].cast<float>();
+      const auto kt = static_cast<std::size_t>(shapes_.transpose[uk]);
+      frc_[kt] << static_cast<float>(volume_[i] * shapes_.N_t[kt]),
+          (volume_[i] * shapes_.dN_t[kt]).cast<float>();
+    }
+  }
+  for (auto i : rows)
+    for (auto k = off[i]; k < off[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(idx[static_cast<std::size_t>(k)]);
+      Eigen::Vector3d b = Eigen::Vector3d::Zero();
+      for (auto e = off[j]; e < off[j + 1]; ++e) {
+        const auto ue = static_cast<std::size_t>(e);
+        b.noalias() += volume_[static_cast<std::size_t>(idx[ue])] * shapes_.dN_t[ue];
+      }
+      b_[j] = b;
+    }
+}
+
+void Solid::handle_fracture(PhaseTimers& timers) {
+  const std::size_t n = x_.size();
+  {
+    auto s = timers.scope("fracture");
+    // Candidates and their measure (σ1, or ε̄ for the plastic-strain criterion).
+    candidates_.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (screen_[i] == 2) {
+        breaker_->cut_loose(i, t_);
+        screen_[i] = 0;
+        continue;
+      }
+      if (breaker_->cracked(i)) continue;
+      if (criterion_ == FractureCriterion::max_principal && !screen_[i]) continue;
+      if (criterion_ == FractureCriterion::plastic_strain && plastic_strain(i) < critical_plastic_strain_)
+        continue;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(cauchy_stress(i));
+      const double s1 = eig.eigenvalues()(2);
+      if (criterion_ == FractureCriterion::max_principal && s1 < fracture_threshold_Pa_) continue;
+      // Crack plane normal: the principal direction, mapped to the reference configuration (N ∝ Fᵀn).
+      const double measure = criterion_ == FractureCriterion::max_principal ? s1 : plastic_strain(i);
+      candidates_.push_back({i, measure, F_[i].transpose() * eig.eigenvectors().col(2)});
+      measure_[i] = measure;
+    }
+    // Only a local maximum of the measure among the candidates of its support cracks in a step (ties to
+    // the lower index). Under a nearly uniform field every particle passes the threshold in the same step,
+    // and cracking them all at once would shatter the body into one-spacing slices; the strongest point
+    // cracks, and its neighbours decide in the next step under the redistributed stress.
+    const auto& off = nbrs_.offset;
+    const auto& idx = nbrs_.index;
+    for (const auto& cand : candidates_) {
+      bool is_max = true;
+      for (auto k = off[cand.i]; k < off[cand.i + 1] && is_max; ++k) {
+        const auto j = static_cast<std::size_t>(idx[static_cast<std::size_t>(k)]);
+        if (j == cand.i || !breaker_->alive()[static_cast<std::size_t>(k)]) continue;
+        is_max = !(measure_[j] > cand.measure || (measure_[j] == cand.measure && j < cand.i));
+      }
+      if (is_max) breaker_->crack(cand.i, cand.normal_ref, t_);
+    }
+    for (const auto& cand : candidates_) measure_[cand.i] = -std::numeric_limits<double>::infinity();
+  }
+  const auto& rows = [&]() -> const std::vector<std::size_t>& {
+    auto s = timers.scope("fracture");
+    return breaker_->rebuild();
+  }();
+  if (rows.empty()) return;
+  refresh_rows(rows);
+  // Leapfrog with a shorter step from here on (a first-order blip at the change, once per growth).
+  dt_ = std::min(dt_, dt_base_ / breaker_->gradient_growth());
+  const double U_before = strain_energy_;
+  compute_forces(x_, t_, f_int_, f_ext_, &timers, Mode::refresh);
+  // The rebuilt rows see a new F at the same positions: a change of the kinematic description, not a
+  // deformation, so the viscoplastic state is carried over and its committed F follows.
+  if (vp_)
+    for (auto i : rows) F_committed_[i] = F_[i];
+  if (energy_.hyperelastic) energy_.fracture_J += U_before - strain_energy_;
 }
 
 void Solid::check_state() {
@@ -315,6 +456,7 @@ void Solid::step(PhaseTimers& timers) {
   t_ += dt;
   ++steps_;
   compute_forces(x_, t_, f_int_, f_ext_, &timers);
+  if (breaker_) handle_fracture(timers);
   double ke = 0;
   {
     auto s = timers.scope("update");

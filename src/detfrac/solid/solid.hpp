@@ -15,6 +15,7 @@
 
 #include "detfrac/core/case.hpp"
 #include "detfrac/core/timer.hpp"
+#include "detfrac/fracture/links.hpp"
 #include "detfrac/geometry/tube.hpp"
 #include "detfrac/load/wall_pressure.hpp"
 #include "detfrac/material/elastic.hpp"
@@ -28,6 +29,9 @@ struct Energies {
   // At the integer time t_n: kinetic energy from v_n = v_{n−1/2} + dt/2 a_n; stored energy
   // U = Σ V ψ(F) + Π_stab; work of the internal, external, damping forces by the trapezoidal rule.
   double kinetic_J = 0, strain_energy_J = 0, internal_work_J = 0, external_work_J = 0, damping_work_J = 0;
+  // Stored energy released when links break (U before − U after the rebuild, at fixed positions): the
+  // link-breaking model dissipates it, so the balance counts it like damping.
+  double fracture_J = 0;
   double initial_J = 0;      // KE + U at t = 0
   bool hyperelastic = true;  // false: no stored energy function, the balance uses the internal work
   double scale_J = 0;        // running maximum of max(KE, U, |W_ext|)
@@ -36,8 +40,8 @@ struct Energies {
   // solid this measures the consistency of forces and energy and the time-integration error.
   double balance_error() const;
   double imbalance_J() const {
-    return kinetic_J + (hyperelastic ? strain_energy_J : internal_work_J) + damping_work_J - external_work_J -
-           initial_J;
+    return kinetic_J + (hyperelastic ? strain_energy_J + fracture_J : internal_work_J) + damping_work_J -
+           external_work_J - initial_J;
   }
 };
 
@@ -49,7 +53,8 @@ class Solid {
   // Largest ω² of M⁻¹K at the current state by power iteration (matrix-free, finite-differenced internal
   // force), over the free degrees of freedom. Returns the critical step 2/ω_max.
   double critical_time_step(int max_iterations = 300);
-  void set_time_step(double dt_s) { dt_ = dt_s; }
+  // The step of the intact body; fracture may shorten it (LinkBreaker::gradient_growth).
+  void set_time_step(double dt_s) { dt_ = dt_base_ = dt_s; }
 
   // One central-difference step t -> t + dt. Throws NumericalError on a blow-up (state left at the
   // last good step, see last_good()).
@@ -84,11 +89,23 @@ class Solid {
   // Rolls the state back to the last good step (after a NumericalError).
   void restore_last_good();
 
+  // Fracture (fracture/links.hpp): after every step's force evaluation, particles whose criterion holds
+  // crack through the breaker, which edits the shape table this solid reads; the solid then refreshes its
+  // copies of the rebuilt rows and re-evaluates the forces. max_principal: σ1 ≥ threshold_Pa;
+  // plastic_strain: ε̄ ≥ critical_plastic_strain. A cheap Gershgorin bound on σ1 screens every particle in
+  // the kinematics loop, so the eigen-decomposition runs only where the bound reaches the threshold.
+  void attach_fracture(fracture::LinkBreaker* breaker, FractureCriterion criterion, double threshold_Pa,
+                       double critical_plastic_strain);
+  const fracture::LinkBreaker* fracture() const { return breaker_; }
+
  private:
   // advance: the material moves from the committed F to F(x) over dt (once per step); refresh: stresses of
   // the committed state at F(x) without updating it; elastic_probe: the elastic law at F(x), for the
   // time-step estimate (the elastic moduli bound ω_max of the viscoplastic solid too).
   enum class Mode { advance, refresh, elastic_probe };
+  void refresh_hot_tables();  // float copies of the shape table and b_J, after any change of the table
+  void refresh_rows(const std::vector<std::size_t>& rows);  // the same for rows rebuilt after fracture
+  void handle_fracture(PhaseTimers& timers);
   void compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
                       std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers, Mode mode = Mode::advance);
   void apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const;
@@ -109,9 +126,31 @@ class Solid {
 
   std::vector<Eigen::Vector3d> X_, x_, v_half_, f_int_, f_ext_;
   std::vector<double> mass_, volume_;
-  std::vector<Eigen::Matrix3d> F_, VP_;  // F and V·P at each particle
-  std::vector<Eigen::Vector3d> VcR_;     // V c r at each particle (stabilisation)
-  double strain_energy_ = 0;             // of the last compute_forces
+  std::vector<Eigen::Matrix3d> F_, P_;  // F and the first Piola–Kirchhoff stress at each particle
+  std::vector<Eigen::Vector3d> cR_;     // c r at each particle (stabilisation)
+  // The hot loops read single-precision copies of the shape table (half the memory traffic of the
+  // double table, which bounds the speed beyond ~100k particles), and form only differences with them so
+  // that the rounding is relative to a gradient, never to a whole position or stress:
+  //   F_I = I + Σ_J (u_J − u_I) ⊗ ∇N_J(X_I),    r_I = u_I − Σ_J N_J(X_I) u_J,
+  //   f_J = Σ_I (P_I − P_J) V_I∇N_J(X_I) + P_J b_J − Σ_I V_I N_J(X_I) c r_I + V_J c r_J,
+  // with b_J = Σ_I V_I ∇N_J(X_I) summed once in double. Exact identities of the double table (Σ∇N = 0,
+  // Σ X⊗∇N = I) therefore hold to double precision whatever the float rounding.
+  std::vector<Eigen::Vector4f> kin_;  // row I: (N_J(X_I), ∇N_J(X_I))
+  std::vector<Eigen::Vector4f> frc_;  // row J: (V_I N_J(X_I), V_I ∇N_J(X_I))
+  std::vector<Eigen::Vector3d> u_, b_;
+  double strain_energy_ = 0;  // of the last compute_forces
+  fracture::LinkBreaker* breaker_ = nullptr;
+  FractureCriterion criterion_ = FractureCriterion::max_principal;
+  double fracture_threshold_Pa_ = 0, critical_plastic_strain_ = 0;
+  double screen_Pa_ = -1;             // < 0: no screening in the kinematics loop
+  std::vector<std::uint8_t> screen_;  // per particle: the criterion may hold
+  struct Candidate {
+    std::size_t i;
+    double measure;
+    Eigen::Vector3d normal_ref;
+  };
+  std::vector<Candidate> candidates_;
+  std::vector<double> measure_;  // of this step's candidates, −∞ elsewhere
   std::vector<std::int32_t> inner_;
   std::vector<double> inner_area_;
   std::vector<Eigen::Vector3d> inner_normal_;
@@ -119,7 +158,7 @@ class Solid {
   std::vector<std::int32_t> fixed_list_;
   bool forces_current_ = false;
 
-  double t_ = 0, dt_ = 0;
+  double t_ = 0, dt_ = 0, dt_base_ = 0;
   std::int64_t steps_ = 0;
   Energies energy_;
 
