@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "detfrac/core/deck.hpp"
+#include "detfrac/fracture/links.hpp"
 #include "detfrac/load/wall_pressure.hpp"
 #include "detfrac/run/pipeline.hpp"
 #include "detfrac/solid/probes.hpp"
@@ -20,6 +21,7 @@ struct Sim {
   std::unique_ptr<load::WallPressure> load;
   std::unique_ptr<solid::Solid> solid;
   std::unique_ptr<solid::ProbeSet> probes;
+  std::unique_ptr<fracture::LinkBreaker> breaker;  // when fracture.enabled
   PhaseTimers timers;
   double dt_crit = 0;
 
@@ -31,6 +33,13 @@ struct Sim {
     solid = std::make_unique<solid::Solid>(deck.value, setup.tube, setup.neighbours, setup.shapes, *load);
     probes = std::make_unique<solid::ProbeSet>(deck.value, setup.tube.position_m, setup.cyl,
                                                setup.tube.volume_m3, setup.support);
+    if (c().fracture.enabled) {
+      breaker = std::make_unique<fracture::LinkBreaker>(setup.tube.position_m, setup.cyl, setup.tube.volume_m3,
+                                                        setup.support, setup.neighbours, setup.shapes,
+                                                        c().meshfree.basis);
+      solid->attach_fracture(breaker.get(), c().fracture.criterion,
+                             c().fracture.threshold_factor * c().material.yield_stress_Pa, 0.1);
+    }
     dt_crit = solid->critical_time_step();
     solid->set_time_step(deck.value.time.safety * dt_crit);
   }

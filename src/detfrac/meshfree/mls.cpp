@@ -187,4 +187,37 @@ ShapeTable build_shape_table(const std::vector<Eigen::Vector3d>& X, const Cylind
   return t;
 }
 
+int rebuild_row(ShapeTable& t, std::size_t i, const NeighbourList& nbrs,
+                const std::vector<std::uint8_t>& alive, const std::vector<Eigen::Vector3d>& X,
+                const Cylindrical& cyl, const std::vector<double>& volume, const Support& sup, Basis basis,
+                std::vector<std::int32_t>& scratch_row, PointShape& scratch) {
+  const auto b = static_cast<std::size_t>(nbrs.offset[i]), e = static_cast<std::size_t>(nbrs.offset[i + 1]);
+  scratch_row.clear();
+  for (std::size_t k = b; k < e; ++k)
+    if (alive[k]) scratch_row.push_back(nbrs.index[k]);
+  const bool ok = shape_at(X[i], cyl.r_m[i], cyl.theta_rad[i], cyl.z_m[i], scratch_row, X, cyl, volume, sup,
+                           basis, scratch);
+  std::size_t m = 0;
+  for (std::size_t k = b; k < e; ++k) {
+    const bool self = static_cast<std::size_t>(nbrs.index[k]) == i;
+    if (!ok) {
+      t.N[k] = self ? 1.0 : 0.0;
+      t.dN[k].setZero();
+    } else if (alive[k]) {
+      t.N[k] = scratch.N[m];
+      t.dN[k] = scratch.dN[m];
+      ++m;
+    } else {
+      t.N[k] = 0.0;
+      t.dN[k].setZero();
+    }
+    const auto kt = static_cast<std::size_t>(t.transpose[k]);
+    t.N_t[kt] = t.N[k];
+    t.dN_t[kt] = t.dN[k];
+  }
+  const int terms = ok ? scratch.basis_terms : 0;
+  t.basis_terms[i] = static_cast<std::uint8_t>(terms);
+  return terms;
+}
+
 }  // namespace detfrac::meshfree

@@ -63,4 +63,15 @@ ShapeTable build_shape_table(const std::vector<Eigen::Vector3d>& X, const Cylind
                              const std::vector<double>& volume, const Support& sup, const NeighbourList& nbrs,
                              Basis basis);
 
+// After links are removed (fracture): recompute the shape functions of particle i over the neighbours
+// whose entry is still alive (alive[k] != 0 for CSR entry k), write them into row i with zeros at the dead
+// entries, and mirror them into the column layout (N_t, dN_t). `scratch` avoids allocation. When not even
+// the linear basis is regular over what is left (a particle cut loose), the row becomes N = δ_ii,
+// ∇N = 0: the particle carries no stress and moves as a free mass. Returns the basis terms used (10, 4,
+// or 0 for that fallback).
+int rebuild_row(ShapeTable& t, std::size_t i, const NeighbourList& nbrs,
+                const std::vector<std::uint8_t>& alive, const std::vector<Eigen::Vector3d>& X,
+                const Cylindrical& cyl, const std::vector<double>& volume, const Support& sup, Basis basis,
+                std::vector<std::int32_t>& scratch_row, PointShape& scratch);
+
 }  // namespace detfrac::meshfree

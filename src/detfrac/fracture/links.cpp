@@ -1,0 +1,226 @@
+// links.cpp — link breaking, damage, crack clusters and severance (see links.hpp; methods.md §2.7).
+#include "detfrac/fracture/links.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <numeric>
+
+namespace detfrac::fracture {
+
+namespace {
+
+struct UnionFind {
+  std::vector<std::int32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  std::int32_t find(std::int32_t a) {
+    while (parent[static_cast<std::size_t>(a)] != a) {
+      auto& p = parent[static_cast<std::size_t>(a)];
+      p = parent[static_cast<std::size_t>(p)];  // path halving
+      a = p;
+    }
+    return a;
+  }
+  void join(std::int32_t a, std::int32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+  }
+};
+
+double wrap_deg(double d) {
+  while (d > 180) d -= 360;
+  while (d <= -180) d += 360;
+  return d;
+}
+
+}  // namespace
+
+LinkBreaker::LinkBreaker(const std::vector<Eigen::Vector3d>& X, const meshfree::Cylindrical& cyl,
+                         const std::vector<double>& volume, const meshfree::Support& support,
+                         const meshfree::NeighbourList& nbrs, meshfree::ShapeTable& shapes, Basis basis)
+    : X_(X), cyl_(cyl), volume_(volume), support_(support), nbrs_(nbrs), shapes_(shapes), basis_(basis) {
+  const std::size_t n = nbrs.rows();
+  alive_.assign(nbrs.index.size(), 1);
+  cracked_.assign(n, 0);
+  dirty_.assign(n, 0);
+  broken_count_.assign(n, 0);
+  initial_links_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    initial_links_[i] = static_cast<std::int32_t>(nbrs.offset[i + 1] - nbrs.offset[i] - 1);
+  stamp_.assign(n, 0);
+  side_.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) gradient_ref_ = std::max(gradient_ref_, row_gradient(i));
+}
+
+double LinkBreaker::row_gradient(std::size_t i) const {
+  double s = 0;
+  for (auto k = nbrs_.offset[i]; k < nbrs_.offset[i + 1]; ++k)
+    s += shapes_.dN[static_cast<std::size_t>(k)].squaredNorm();
+  return std::sqrt(s);
+}
+
+double LinkBreaker::damage(std::size_t i) const {
+  return initial_links_[i] > 0 ? static_cast<double>(broken_count_[i]) / initial_links_[i] : 0.0;
+}
+
+void LinkBreaker::break_entry(std::size_t a, std::int64_t k, double time_s) {
+  const auto uk = static_cast<std::size_t>(k);
+  const auto b = static_cast<std::size_t>(nbrs_.index[uk]);
+  alive_[uk] = 0;
+  alive_[static_cast<std::size_t>(shapes_.transpose[uk])] = 0;
+  ++broken_count_[a];
+  ++broken_count_[b];
+  broken_.push_back(
+      {static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), time_s, 0.5 * (X_[a] + X_[b])});
+  for (auto p : {a, b})
+    if (!dirty_[p]) {
+      dirty_[p] = 1;
+      pending_.push_back(p);
+    }
+}
+
+int LinkBreaker::crack(std::size_t k, const Eigen::Vector3d& normal_ref, double time_s) {
+  if (cracked_[k]) return 0;
+  cracked_[k] = 1;
+  const double len = normal_ref.norm();
+  if (!(len > 0)) return 0;
+  const Eigen::Vector3d N = normal_ref / len;
+  // Points within this distance of the plane (lattice points coplanar with X_k, up to round-off) count as
+  // on k's side, so a plane through a lattice column cannot leave that column bridging the crack.
+  const double eps = 1e-9 * support_.max_axis_m();
+  if (++stamp_value_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    stamp_value_ = 1;
+  }
+  const auto& off = nbrs_.offset;
+  const auto& idx = nbrs_.index;
+  for (auto e = off[k]; e < off[k + 1]; ++e) {
+    const auto j = static_cast<std::size_t>(idx[static_cast<std::size_t>(e)]);
+    stamp_[j] = stamp_value_;
+    side_[j] = (X_[j] - X_[k]).dot(N);
+  }
+  side_[k] = 0.0;
+  int count = 0;
+  for (auto e = off[k]; e < off[k + 1]; ++e) {
+    const auto a = static_cast<std::size_t>(idx[static_cast<std::size_t>(e)]);
+    const bool a_plus = side_[a] > eps;
+    for (auto f = off[a]; f < off[a + 1]; ++f) {
+      const auto uf = static_cast<std::size_t>(f);
+      const auto b = static_cast<std::size_t>(idx[uf]);
+      if (b <= a || !alive_[uf] || stamp_[b] != stamp_value_) continue;
+      if ((side_[b] > eps) != a_plus) {
+        break_entry(a, f, time_s);
+        ++count;
+      }
+    }
+  }
+  return count;
+}
+
+int LinkBreaker::cut_loose(std::size_t k, double time_s) {
+  cracked_[k] = 1;
+  int count = 0;
+  for (auto e = nbrs_.offset[k]; e < nbrs_.offset[k + 1]; ++e) {
+    const auto ue = static_cast<std::size_t>(e);
+    if (static_cast<std::size_t>(nbrs_.index[ue]) == k || !alive_[ue]) continue;
+    break_entry(k, e, time_s);
+    ++count;
+  }
+  return count;
+}
+
+const std::vector<std::size_t>& LinkBreaker::rebuild() {
+  std::sort(pending_.begin(), pending_.end());
+  rebuilt_.swap(pending_);
+  pending_.clear();
+  for (auto i : rebuilt_) {
+    const bool was_regular = shapes_.basis_terms[i] != 0;
+    const int terms = meshfree::rebuild_row(shapes_, i, nbrs_, alive_, X_, cyl_, volume_, support_, basis_,
+                                            scratch_row_, scratch_);
+    int final_terms = terms;
+    if (terms != 0 && row_gradient(i) > kMaxGradientGrowth * gradient_ref_) {
+      // A sliver: cut it loose rather than let it set the time step of the whole body.
+      for (auto k = nbrs_.offset[i]; k < nbrs_.offset[i + 1]; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        shapes_.N[uk] = static_cast<std::size_t>(nbrs_.index[uk]) == i ? 1.0 : 0.0;
+        shapes_.dN[uk].setZero();
+        const auto kt = static_cast<std::size_t>(shapes_.transpose[uk]);
+        shapes_.N_t[kt] = shapes_.N[uk];
+        shapes_.dN_t[kt].setZero();
+      }
+      shapes_.basis_terms[i] = 0;
+      final_terms = 0;
+    }
+    if (final_terms == 0 && was_regular) ++free_particles_;
+    if (final_terms != 0) gradient_growth_ = std::max(gradient_growth_, row_gradient(i) / gradient_ref_);
+    dirty_[i] = 0;
+  }
+  rebuilt_total_ += static_cast<std::int64_t>(rebuilt_.size());
+  return rebuilt_;
+}
+
+bool LinkBreaker::severed(const std::vector<std::int32_t>& end_a,
+                          const std::vector<std::int32_t>& end_b) const {
+  const std::size_t n = nbrs_.rows();
+  UnionFind uf(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto e = nbrs_.offset[i]; e < nbrs_.offset[i + 1]; ++e) {
+      const auto j = nbrs_.index[static_cast<std::size_t>(e)];
+      if (static_cast<std::size_t>(j) > i && alive_[static_cast<std::size_t>(e)])
+        uf.join(static_cast<std::int32_t>(i), j);
+    }
+  std::vector<std::int32_t> roots;
+  for (auto a : end_a) roots.push_back(uf.find(a));
+  std::sort(roots.begin(), roots.end());
+  for (auto b : end_b)
+    if (std::binary_search(roots.begin(), roots.end(), uf.find(b))) return false;
+  return true;
+}
+
+std::vector<Crack> LinkBreaker::cracks() const {
+  UnionFind uf(nbrs_.rows());
+  for (const auto& l : broken_) uf.join(l.a, l.b);
+  std::map<std::int32_t, std::vector<std::size_t>> groups;  // ordered: clusters come out by lowest particle
+  for (std::size_t k = 0; k < broken_.size(); ++k) groups[uf.find(broken_[k].a)].push_back(k);
+  std::vector<Crack> out;
+  for (const auto& [root, members] : groups) {
+    Crack c;
+    c.links = static_cast<std::int64_t>(members.size());
+    double sx = 0, sy = 0;
+    for (auto k : members) {
+      const auto& m = broken_[k].midpoint_m;
+      const double h = std::hypot(m.x(), m.y());
+      sx += m.x() / h;
+      sy += m.y() / h;
+    }
+    const double mean_deg = std::atan2(sy, sx) * 180 / std::numbers::pi;
+    bool first = true;
+    for (auto k : members) {
+      const auto& l = broken_[k];
+      const auto& m = l.midpoint_m;
+      const double th = wrap_deg(std::atan2(m.y(), m.x()) * 180 / std::numbers::pi - mean_deg);
+      if (first) {
+        c.z_min_m = c.z_max_m = m.z();
+        c.theta_min_deg = c.theta_max_deg = th;
+        c.first_time_s = c.last_time_s = l.time_s;
+        c.tip_low_m = c.tip_high_m = m;
+        first = false;
+        continue;
+      }
+      if (m.z() < c.z_min_m) c.z_min_m = m.z(), c.tip_low_m = m;
+      if (m.z() > c.z_max_m) c.z_max_m = m.z(), c.tip_high_m = m;
+      c.theta_min_deg = std::min(c.theta_min_deg, th);
+      c.theta_max_deg = std::max(c.theta_max_deg, th);
+      c.first_time_s = std::min(c.first_time_s, l.time_s);
+      c.last_time_s = std::max(c.last_time_s, l.time_s);
+    }
+    c.theta_extent_deg = c.theta_max_deg - c.theta_min_deg;
+    c.theta_min_deg = wrap_deg(c.theta_min_deg + mean_deg);
+    c.theta_max_deg = wrap_deg(c.theta_max_deg + mean_deg);
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace detfrac::fracture

@@ -1,0 +1,100 @@
+// links.hpp — fracture by breaking links between particles (seed §2: "break the links between
+// neighbouring particles when the maximum principal stress exceeds 3σ0", similar to the visibility
+// method; methods.md §2.7, recommended algorithm steps 1–3).
+//
+// A particle K whose criterion holds places one planar crack disc through X_K with reference normal
+// N ∝ Fᵀn (n: the principal direction in the current configuration), clipped to K's support. It breaks
+//   * every link (A, B) between members of K's support (K included) whose endpoints lie strictly on
+//     opposite sides of the plane, and
+//   * K's own links to the side N points to (K itself stays with the other side; a disc through a particle
+//     must put it somewhere).
+// Links never heal, and a particle cracks once (one disc per particle, as in the cracking-particle method
+// of Rabczuk & Belytschko 2004). The MLS shape functions of every particle whose neighbour set changed are
+// rebuilt over its remaining neighbours (meshfree::rebuild_row, with its conditioning fallback) — only
+// those. The notch is a crack from t = 0 because no link crosses the slot (geometry/tube.*).
+//
+// Measuring cracks: damage per particle (broken / initial links), every broken link with its reference
+// midpoint and time, clusters of broken links (two links belong together when they share a particle,
+// union–find), and severance (the unbroken-link graph no longer joins the two end rings, union–find).
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "detfrac/core/case.hpp"
+#include "detfrac/meshfree/mls.hpp"
+#include "detfrac/meshfree/neighbours.hpp"
+
+namespace detfrac::fracture {
+
+struct BrokenLink {
+  std::int32_t a, b;
+  double time_s;
+  Eigen::Vector3d midpoint_m;  // reference configuration
+};
+
+struct Crack {
+  std::int64_t links = 0;
+  double z_min_m = 0, z_max_m = 0;
+  double theta_min_deg = 0, theta_max_deg = 0, theta_extent_deg = 0;  // about the cluster's mean angle
+  double first_time_s = 0, last_time_s = 0;
+  Eigen::Vector3d tip_low_m = Eigen::Vector3d::Zero(), tip_high_m = Eigen::Vector3d::Zero();  // z extremes
+};
+
+class LinkBreaker {
+ public:
+  // The table is modified in place when links break; the solver reading it must refresh its copies of the
+  // rows `rebuilt()` lists (solid::Solid::refresh_rows).
+  LinkBreaker(const std::vector<Eigen::Vector3d>& X, const meshfree::Cylindrical& cyl,
+              const std::vector<double>& volume, const meshfree::Support& support,
+              const meshfree::NeighbourList& nbrs, meshfree::ShapeTable& shapes, Basis basis);
+
+  bool cracked(std::size_t k) const { return cracked_[k] != 0; }
+  // Places the disc of particle k (reference normal N, any length) at time t. Returns the number of links
+  // it broke. Rows to rebuild accumulate until rebuild() is called.
+  int crack(std::size_t k, const Eigen::Vector3d& normal_ref, double time_s);
+  // Breaks every remaining link of particle k (a fragment whose F has failed). Returns the count.
+  int cut_loose(std::size_t k, double time_s);
+  // Rebuilds the shape functions of every particle that lost a link since the last call; returns them.
+  const std::vector<std::size_t>& rebuild();
+
+  const std::vector<std::uint8_t>& alive() const { return alive_; }  // per CSR entry
+  double damage(std::size_t i) const;
+  std::int64_t broken_links() const { return static_cast<std::int64_t>(broken_.size()); }
+  const std::vector<BrokenLink>& broken() const { return broken_; }
+  std::int64_t rebuilt_rows_total() const { return rebuilt_total_; }
+  std::int64_t free_particles() const { return free_particles_; }  // rows left with no regular basis
+  // max_I |∇N(X_I)| now over its value in the intact table (Frobenius norm of the row's gradients). The
+  // explicit stable step scales with its inverse: a particle left with a thin one-sided support has
+  // steeper shape functions. Rows that would exceed kMaxGradientGrowth are cut loose instead (slivers).
+  double gradient_growth() const { return gradient_growth_; }
+  static constexpr double kMaxGradientGrowth = 3.0;
+
+  // True when no chain of unbroken links joins a particle of `end_a` to one of `end_b`.
+  bool severed(const std::vector<std::int32_t>& end_a, const std::vector<std::int32_t>& end_b) const;
+  std::vector<Crack> cracks() const;
+
+ private:
+  const std::vector<Eigen::Vector3d>& X_;
+  const meshfree::Cylindrical& cyl_;
+  const std::vector<double>& volume_;
+  const meshfree::Support& support_;
+  const meshfree::NeighbourList& nbrs_;
+  meshfree::ShapeTable& shapes_;
+  Basis basis_;
+  std::vector<std::uint8_t> alive_, cracked_, dirty_;
+  std::vector<std::int32_t> initial_links_, broken_count_;
+  std::vector<BrokenLink> broken_;
+  std::vector<std::size_t> pending_, rebuilt_;
+  std::vector<std::int32_t> stamp_, scratch_row_;
+  std::int32_t stamp_value_ = 0;
+  std::vector<double> side_;
+  meshfree::PointShape scratch_;
+  std::int64_t rebuilt_total_ = 0, free_particles_ = 0;
+  double gradient_ref_ = 0, gradient_growth_ = 1;
+  double row_gradient(std::size_t i) const;
+
+  void break_entry(std::size_t a, std::int64_t k, double time_s);
+};
+
+}  // namespace detfrac::fracture

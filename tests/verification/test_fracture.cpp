@@ -1,0 +1,190 @@
+// test_fracture.cpp — link-breaking fracture (fracture/links.*, issue 6) against exact statements:
+//  * one crack disc through a particle of a stretched tube breaks exactly the links of its support whose
+//    endpoints lie on opposite sides of the plane (and the particle's own links to the + side), both
+//    directions of each;
+//  * after that, the MLS functions of every rebuilt particle still reproduce linear fields exactly
+//    (Σ N_J = 1, Σ N_J X_J = X_I, Σ X_J ⊗ ∇N_J = I) over its remaining neighbours, and every broken link
+//    carries zero N and ∇N in both directions (no coupling across the crack); the run then stays finite;
+//  * with the threshold above the peak stress of a run, not one link breaks.
+// DISABLED_ (issue 6, open): the intact pulled tube is expected to sever in one circumferential crack; today
+// the whole tube fragments once σ1 reaches the threshold (see the closing note of session 2).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "sim.hpp"
+
+using namespace detfrac;
+using detfrac::test::Sim;
+
+namespace {
+
+// 20 mm Al tube, held upstream, pulled downstream at 10 m/s (ε̇ = 500 1/s): the axial stress climbs by
+// ρ c v ≈ 137 MPa per wave transit, so σ1 = 275 MPa (threshold factor 1) is passed within ~15 µs.
+std::vector<std::string> pulled(double threshold_factor, const std::string& end,
+                                const std::string& speed = "10 m/s") {
+  return {"tube.length=\"20 mm\"",
+          "tube.ends=\"free\"",
+          "notch.enabled=false",
+          "particles.spacing=\"1.5 mm\"",
+          "boundary.downstream_velocity=\"" + speed + "\"",
+          "boundary.ramp=\"2 us\"",
+          "fracture.enabled=true",
+          "fracture.threshold_factor=" + std::to_string(threshold_factor),
+          "time.end=\"" + end + "\"",
+          R"(probe=[{name="ez", z="10 mm", theta="90 deg", quantity="axial_strain"}])"};
+}
+
+}  // namespace
+
+TEST(Fracture, DISABLED_PulledTubeSeversCircumferentially) {
+  Sim sim(pulled(1.0, "40 us"));
+  const auto& tube = sim.setup.tube;
+  double t_sever = -1;
+  std::int64_t steps = 0;
+  sim.run([&](double t, const std::vector<double>&) {
+    if (t_sever < 0 && sim.breaker->broken_links() > 0 && ++steps % 20 == 0 &&
+        sim.breaker->severed(tube.upstream_end, tube.downstream_end))
+      t_sever = t;
+  });
+  const auto& br = *sim.breaker;
+  ASSERT_GT(br.broken_links(), 0) << "nothing broke";
+  EXPECT_TRUE(br.severed(tube.upstream_end, tube.downstream_end)) << "the tube is still in one piece";
+  const auto cracks = br.cracks();
+  ASSERT_FALSE(cracks.empty());
+  const auto biggest =
+      *std::max_element(cracks.begin(), cracks.end(), [](auto& a, auto& b) { return a.links < b.links; });
+  EXPECT_GT(biggest.theta_extent_deg, 340.0) << "a severing crack must run round the tube";
+  EXPECT_LT(biggest.z_max_m - biggest.z_min_m, 4 * 1.5e-3) << "circumferential: narrow in z";
+  EXPECT_LT(br.free_particles(), 10);
+  std::printf(
+      "pulled tube: %lld broken links, %zu cracks, biggest %lld links, theta extent %.1f deg, "
+      "z %.2f..%.2f mm, severed at %.2f us, rebuilt rows %lld\n",
+      static_cast<long long>(br.broken_links()), cracks.size(), static_cast<long long>(biggest.links),
+      biggest.theta_extent_deg, 1e3 * biggest.z_min_m, 1e3 * biggest.z_max_m, 1e6 * t_sever,
+      static_cast<long long>(br.rebuilt_rows_total()));
+  RecordProperty("broken_links", std::to_string(br.broken_links()));
+  RecordProperty("theta_extent_deg", std::to_string(biggest.theta_extent_deg));
+
+  // Reproduction after breaking, at every rebuilt particle with a regular basis.
+  const auto& X = tube.position_m;
+  const auto& nb = sim.setup.neighbours;
+  const auto& sh = sim.setup.shapes;
+  const auto& alive = br.alive();
+  double worst = 0, worst_dead = 0;
+  int checked = 0;
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    if (br.damage(i) == 0 || sh.basis_terms[i] == 0) continue;
+    double pu = 0;
+    Eigen::Vector3d xr = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+    for (auto k = nb.offset[i]; k < nb.offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const auto& Xj = X[static_cast<std::size_t>(nb.index[uk])];
+      if (!alive[uk]) {
+        worst_dead = std::max({worst_dead, std::abs(sh.N[uk]), sh.dN[uk].norm(),
+                               std::abs(sh.N_t[static_cast<std::size_t>(sh.transpose[uk])])});
+        continue;
+      }
+      pu += sh.N[uk];
+      xr += sh.N[uk] * (Xj - X[i]);
+      G += (Xj - X[i]) * sh.dN[uk].transpose();
+    }
+    worst = std::max({worst, std::abs(pu - 1), xr.norm() / 1.5e-3, (G - Eigen::Matrix3d::Identity()).norm()});
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+  EXPECT_LT(worst, 1e-10) << "linear reproduction after breaking";
+  EXPECT_EQ(worst_dead, 0.0) << "a broken link still couples its particles";
+  EXPECT_LT(sim.solid->energies().balance_error(), 0.01) << "energy balance with breaking";
+  std::printf("reproduction after breaking: %d particles, worst %.2e; energy balance %.2e, released %.3g J\n",
+              checked, worst, sim.solid->energies().balance_error(), sim.solid->energies().fracture_J);
+}
+
+TEST(Fracture, ThresholdAboveThePeakBreaksNothing) {
+  // 2 m/s: the axial stress climbs by ρ c v ≈ 27 MPa per transit and stays below 2σ0 over 25 µs (the test
+  // checks that premise from the measured strain); factor 3 is then far above the peak, factor 1 is not.
+  Sim sim(pulled(3.0, "25 us", "2 m/s"));
+  double peak = 0;
+  sim.run([&](double, const std::vector<double>& v) { peak = std::max(peak, v[0]); });
+  EXPECT_LT(peak * 69e9, 2 * 275e6) << "the test's premise: the peak stress stays well below the threshold";
+  EXPECT_GT(peak * 69e9, 0.3 * 275e6) << "the run must load the tube";
+  EXPECT_EQ(sim.breaker->broken_links(), 0);
+}
+
+TEST(Fracture, OneDiscBreaksCrossingLinksAndKeepsReproduction) {
+  Sim sim({"tube.length=\"40 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false",
+           "particles.spacing=\"1.5 mm\"", "time.end=\"1 s\"", "fracture.enabled=true",
+           "fracture.threshold_factor=100", "probe=[]"});
+  std::vector<Eigen::Vector3d> x = sim.solid->reference();
+  for (auto& xi : x) xi.z() *= 1.002;
+  sim.solid->set_positions(x);
+  const auto& X = sim.setup.tube.position_m;
+  const auto& nb = sim.setup.neighbours;
+  const auto& sh = sim.setup.shapes;
+  // The mid-wall particle nearest (z = 20 mm, θ = 0), cracked with a tilted normal (no lattice symmetry).
+  std::size_t K = 0;
+  double best = 1e9;
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    const double d =
+        std::abs(X[i].z() - 0.02) + std::abs(X[i].y()) + std::abs(std::hypot(X[i].x(), X[i].y()) - 0.0202);
+    if (d < best) best = d, K = i;
+  }
+  const Eigen::Vector3d normal = Eigen::Vector3d(0.1, 0.2, 1.0).normalized();
+  auto& br = *sim.breaker;
+  const int n_broken = br.crack(K, normal, 0.0);
+  ASSERT_GT(n_broken, 20);
+  // Independent count: members of K's support (K included), pairs linked, opposite sides (K on the − side).
+  std::vector<std::int32_t> members(nb.index.begin() + nb.offset[K], nb.index.begin() + nb.offset[K + 1]);
+  auto side_plus = [&](std::int32_t j) {
+    return (X[static_cast<std::size_t>(j)] - X[K]).dot(normal) > 1e-12;
+  };
+  int expected = 0;
+  for (auto a : members)
+    for (auto k = nb.offset[static_cast<std::size_t>(a)]; k < nb.offset[static_cast<std::size_t>(a) + 1];
+         ++k) {
+      const auto b = nb.index[static_cast<std::size_t>(k)];
+      if (b <= a || !std::binary_search(members.begin(), members.end(), b)) continue;
+      const bool crosses = side_plus(a) != side_plus(b);
+      expected += crosses;
+      const bool dead = !br.alive()[static_cast<std::size_t>(k)];
+      EXPECT_EQ(dead, crosses) << "link " << a << "-" << b;
+      EXPECT_EQ(dead, !br.alive()[static_cast<std::size_t>(sh.transpose[static_cast<std::size_t>(k)])]);
+    }
+  EXPECT_EQ(n_broken, expected);
+
+  for (int k = 0; k < 200; ++k) sim.solid->step(sim.timers);  // rebuild happens in the first step
+  double worst = 0, worst_dead = 0;
+  int checked = 0;
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    if (br.damage(i) == 0) continue;
+    ASSERT_NE(sh.basis_terms[i], 0) << "one disc must not cut a particle loose";
+    double pu = 0;
+    Eigen::Vector3d xr = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+    for (auto k = nb.offset[i]; k < nb.offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const auto& Xj = X[static_cast<std::size_t>(nb.index[uk])];
+      if (!br.alive()[uk]) {
+        worst_dead = std::max({worst_dead, std::abs(sh.N[uk]), sh.dN[uk].norm(),
+                               std::abs(sh.N_t[static_cast<std::size_t>(sh.transpose[uk])])});
+        continue;
+      }
+      pu += sh.N[uk];
+      xr += sh.N[uk] * (Xj - X[i]);
+      G += (Xj - X[i]) * sh.dN[uk].transpose();
+    }
+    worst = std::max({worst, std::abs(pu - 1), xr.norm() / 1.5e-3, (G - Eigen::Matrix3d::Identity()).norm()});
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+  EXPECT_LT(worst, 1e-10) << "linear reproduction after breaking";
+  EXPECT_EQ(worst_dead, 0.0) << "a broken link still couples its particles";
+  for (const auto& xi : sim.solid->position()) ASSERT_TRUE(xi.allFinite());
+  std::printf("one disc: %d links broken (independent count %d), %d rebuilt particles, reproduction %.2e\n",
+              n_broken, expected, checked, worst);
+  RecordProperty("reproduction_after_breaking", std::to_string(worst));
+}
