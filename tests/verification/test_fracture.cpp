@@ -38,6 +38,42 @@ std::vector<std::string> pulled(double threshold_factor, const std::string& end,
           R"(probe=[{name="ez", z="10 mm", theta="90 deg", quantity="axial_strain"}])"};
 }
 
+// Linear reproduction over the remaining neighbours of every damaged particle with a regular basis, and the
+// largest |N|, |∇N| left on a broken link (both directions).
+struct Reproduction {
+  double worst = 0, worst_dead = 0;
+  int checked = 0;
+};
+Reproduction check_reproduction(const Sim& sim) {
+  const auto& X = sim.setup.tube.position_m;
+  const auto& nb = sim.setup.neighbours;
+  const auto& sh = sim.setup.shapes;
+  const auto& br = *sim.breaker;
+  Reproduction out;
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    if (br.damage(i) == 0 || sh.basis_terms[i] == 0) continue;
+    double pu = 0;
+    Eigen::Vector3d xr = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+    for (auto k = nb.offset[i]; k < nb.offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const auto& Xj = X[static_cast<std::size_t>(nb.index[uk])];
+      if (!br.alive()[uk]) {
+        out.worst_dead = std::max({out.worst_dead, std::abs(sh.N[uk]), sh.dN[uk].norm(),
+                                   std::abs(sh.N_t[static_cast<std::size_t>(sh.transpose[uk])])});
+        continue;
+      }
+      pu += sh.N[uk];
+      xr += sh.N[uk] * (Xj - X[i]);
+      G += (Xj - X[i]) * sh.dN[uk].transpose();
+    }
+    out.worst =
+        std::max({out.worst, std::abs(pu - 1), xr.norm() / 1.5e-3, (G - Eigen::Matrix3d::Identity()).norm()});
+    ++out.checked;
+  }
+  return out;
+}
+
 }  // namespace
 
 TEST(Fracture, DISABLED_PulledTubeSeversCircumferentially) {
@@ -69,33 +105,9 @@ TEST(Fracture, DISABLED_PulledTubeSeversCircumferentially) {
   RecordProperty("broken_links", std::to_string(br.broken_links()));
   RecordProperty("theta_extent_deg", std::to_string(biggest.theta_extent_deg));
 
-  // Reproduction after breaking, at every rebuilt particle with a regular basis.
-  const auto& X = tube.position_m;
-  const auto& nb = sim.setup.neighbours;
-  const auto& sh = sim.setup.shapes;
-  const auto& alive = br.alive();
-  double worst = 0, worst_dead = 0;
-  int checked = 0;
-  for (std::size_t i = 0; i < X.size(); ++i) {
-    if (br.damage(i) == 0 || sh.basis_terms[i] == 0) continue;
-    double pu = 0;
-    Eigen::Vector3d xr = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
-    for (auto k = nb.offset[i]; k < nb.offset[i + 1]; ++k) {
-      const auto uk = static_cast<std::size_t>(k);
-      const auto& Xj = X[static_cast<std::size_t>(nb.index[uk])];
-      if (!alive[uk]) {
-        worst_dead = std::max({worst_dead, std::abs(sh.N[uk]), sh.dN[uk].norm(),
-                               std::abs(sh.N_t[static_cast<std::size_t>(sh.transpose[uk])])});
-        continue;
-      }
-      pu += sh.N[uk];
-      xr += sh.N[uk] * (Xj - X[i]);
-      G += (Xj - X[i]) * sh.dN[uk].transpose();
-    }
-    worst = std::max({worst, std::abs(pu - 1), xr.norm() / 1.5e-3, (G - Eigen::Matrix3d::Identity()).norm()});
-    ++checked;
-  }
+  const auto rep = check_reproduction(sim);
+  const int checked = rep.checked;
+  const double worst = rep.worst, worst_dead = rep.worst_dead;
   EXPECT_GT(checked, 50);
   EXPECT_LT(worst, 1e-10) << "linear reproduction after breaking";
   EXPECT_EQ(worst_dead, 0.0) << "a broken link still couples its particles";
@@ -157,29 +169,13 @@ TEST(Fracture, OneDiscBreaksCrossingLinksAndKeepsReproduction) {
   EXPECT_EQ(n_broken, expected);
 
   for (int k = 0; k < 200; ++k) sim.solid->step(sim.timers);  // rebuild happens in the first step
-  double worst = 0, worst_dead = 0;
-  int checked = 0;
-  for (std::size_t i = 0; i < X.size(); ++i) {
-    if (br.damage(i) == 0) continue;
-    ASSERT_NE(sh.basis_terms[i], 0) << "one disc must not cut a particle loose";
-    double pu = 0;
-    Eigen::Vector3d xr = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
-    for (auto k = nb.offset[i]; k < nb.offset[i + 1]; ++k) {
-      const auto uk = static_cast<std::size_t>(k);
-      const auto& Xj = X[static_cast<std::size_t>(nb.index[uk])];
-      if (!br.alive()[uk]) {
-        worst_dead = std::max({worst_dead, std::abs(sh.N[uk]), sh.dN[uk].norm(),
-                               std::abs(sh.N_t[static_cast<std::size_t>(sh.transpose[uk])])});
-        continue;
-      }
-      pu += sh.N[uk];
-      xr += sh.N[uk] * (Xj - X[i]);
-      G += (Xj - X[i]) * sh.dN[uk].transpose();
+  for (std::size_t i = 0; i < X.size(); ++i)
+    if (br.damage(i) > 0) {
+      ASSERT_NE(sh.basis_terms[i], 0) << "one disc must not cut a particle loose";
     }
-    worst = std::max({worst, std::abs(pu - 1), xr.norm() / 1.5e-3, (G - Eigen::Matrix3d::Identity()).norm()});
-    ++checked;
-  }
+  const auto rep = check_reproduction(sim);
+  const int checked = rep.checked;
+  const double worst = rep.worst, worst_dead = rep.worst_dead;
   EXPECT_GT(checked, 20);
   EXPECT_LT(worst, 1e-10) << "linear reproduction after breaking";
   EXPECT_EQ(worst_dead, 0.0) << "a broken link still couples its particles";
