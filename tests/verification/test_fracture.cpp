@@ -1,7 +1,7 @@
 // test_fracture.cpp — link-breaking fracture (fracture/links.*, issue 6) against exact statements:
 //  * one crack disc through a particle of a stretched tube breaks exactly the links of its support whose
-//    endpoints lie on opposite sides of the plane (and the particle's own links to the + side), both
-//    directions of each;
+//    endpoints lie on opposite sides of the plane and which meet it within one spacing of the particle (the
+//    particle's own links to the + side included), both directions of each;
 //  * after that, the MLS functions of every rebuilt particle still reproduce linear fields exactly
 //    (Σ N_J = 1, Σ N_J X_J = X_I, Σ X_J ⊗ ∇N_J = I) over its remaining neighbours, and every broken link
 //    carries zero N and ∇N in both directions (no coupling across the crack); the run then stays finite;
@@ -151,8 +151,16 @@ TEST(Fracture, OneDiscBreaksCrossingLinksAndKeepsReproduction) {
   ASSERT_GT(n_broken, 20);
   // Independent count: members of K's support (K included), pairs linked, opposite sides (K on the − side).
   std::vector<std::int32_t> members(nb.index.begin() + nb.offset[K], nb.index.begin() + nb.offset[K + 1]);
-  auto side_plus = [&](std::int32_t j) {
-    return (X[static_cast<std::size_t>(j)] - X[K]).dot(normal) > 1e-12;
+  auto side = [&](std::int32_t j) { return (X[static_cast<std::size_t>(j)] - X[K]).dot(normal); };
+  auto side_plus = [&](std::int32_t j) { return side(j) > 1e-12; };
+  // The disc: one in-plane spacing √(R̄ Δθ Δz) around X_K (Solid::kDiscRadiusSpacings).
+  const auto& lat = sim.setup.tube.lattice;
+  const double disc = std::sqrt(sim.c().tube.mean_radius_m() * lat.dtheta_rad * lat.dz_m);
+  auto within_disc = [&](std::int32_t a, std::int32_t b) {
+    const auto& Xa = X[static_cast<std::size_t>(a)];
+    const auto& Xb = X[static_cast<std::size_t>(b)];
+    const Eigen::Vector3d hit = Xa + side(a) / (side(a) - side(b)) * (Xb - Xa);
+    return (hit - X[K]).norm() <= disc;
   };
   int expected = 0;
   for (auto a : members)
@@ -160,7 +168,7 @@ TEST(Fracture, OneDiscBreaksCrossingLinksAndKeepsReproduction) {
          ++k) {
       const auto b = nb.index[static_cast<std::size_t>(k)];
       if (b <= a || !std::binary_search(members.begin(), members.end(), b)) continue;
-      const bool crosses = side_plus(a) != side_plus(b);
+      const bool crosses = side_plus(a) != side_plus(b) && within_disc(a, b);
       expected += crosses;
       const bool dead = !br.alive()[static_cast<std::size_t>(k)];
       EXPECT_EQ(dead, crosses) << "link " << a << "-" << b;

@@ -50,6 +50,7 @@ LinkBreaker::LinkBreaker(const std::vector<Eigen::Vector3d>& X, const meshfree::
     initial_links_[i] = static_cast<std::int32_t>(nbrs.offset[i + 1] - nbrs.offset[i] - 1);
   stamp_.assign(n, 0);
   side_.assign(n, 0.0);
+  crack_time_.assign(n, std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < n; ++i) gradient_ref_ = std::max(gradient_ref_, row_gradient(i));
 }
 
@@ -83,6 +84,7 @@ void LinkBreaker::break_entry(std::size_t a, std::int64_t k, double time_s) {
 int LinkBreaker::crack(std::size_t k, const Eigen::Vector3d& normal_ref, double time_s) {
   if (cracked_[k]) return 0;
   cracked_[k] = 1;
+  crack_time_[k] = time_s;
   const double len = normal_ref.norm();
   if (!(len > 0)) return 0;
   const Eigen::Vector3d N = normal_ref / len;
@@ -109,10 +111,16 @@ int LinkBreaker::crack(std::size_t k, const Eigen::Vector3d& normal_ref, double 
       const auto uf = static_cast<std::size_t>(f);
       const auto b = static_cast<std::size_t>(idx[uf]);
       if (b <= a || !alive_[uf] || stamp_[b] != stamp_value_) continue;
-      if ((side_[b] > eps) != a_plus) {
-        break_entry(a, f, time_s);
-        ++count;
+      if ((side_[b] > eps) == a_plus) continue;
+      if (std::isfinite(disc_radius_m_)) {
+        // Where the segment meets the plane: X_a + s (X_b − X_a), s = d_a / (d_a − d_b).
+        const double da = side_[a], db = side_[b];
+        const double s = std::abs(da - db) > 0 ? da / (da - db) : 0.5;
+        const Eigen::Vector3d hit = X_[a] + s * (X_[b] - X_[a]);
+        if ((hit - X_[k]).norm() > disc_radius_m_) continue;
       }
+      break_entry(a, f, time_s);
+      ++count;
     }
   }
   return count;
@@ -120,6 +128,7 @@ int LinkBreaker::crack(std::size_t k, const Eigen::Vector3d& normal_ref, double 
 
 int LinkBreaker::cut_loose(std::size_t k, double time_s) {
   cracked_[k] = 1;
+  crack_time_[k] = std::min(crack_time_[k], time_s);
   int count = 0;
   for (auto e = nbrs_.offset[k]; e < nbrs_.offset[k + 1]; ++e) {
     const auto ue = static_cast<std::size_t>(e);

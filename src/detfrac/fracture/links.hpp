@@ -3,9 +3,10 @@
 // method; methods.md §2.7, recommended algorithm steps 1–3).
 //
 // A particle K whose criterion holds places one planar crack disc through X_K with reference normal
-// N ∝ Fᵀn (n: the principal direction in the current configuration), clipped to K's support. It breaks
+// N ∝ Fᵀn (n: the principal direction in the current configuration), of radius set_disc_radius (default:
+// the whole support). It breaks
 //   * every link (A, B) between members of K's support (K included) whose endpoints lie strictly on
-//     opposite sides of the plane, and
+//     opposite sides of the plane and which meets the plane within the disc, and
 //   * K's own links to the side N points to (K itself stays with the other side; a disc through a particle
 //     must put it somewhere).
 // Links never heal, and a particle cracks once (one disc per particle, as in the cracking-particle method
@@ -19,6 +20,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "detfrac/core/case.hpp"
@@ -50,6 +52,11 @@ class LinkBreaker {
               const meshfree::NeighbourList& nbrs, meshfree::ShapeTable& shapes, Basis basis);
 
   bool cracked(std::size_t k) const { return cracked_[k] != 0; }
+  double crack_time_s(std::size_t k) const { return crack_time_[k]; }  // +∞ until k cracks
+  // Radius of a particle's crack disc: the links it cuts must meet its plane within this distance of X_k.
+  // A disc as wide as the whole support (≈ 2.5 spacings) overlaps its neighbours' discs, and neighbours
+  // cracking on parallel planes then slice the body into one-spacing slivers.
+  void set_disc_radius(double r_m) { disc_radius_m_ = r_m; }
   // Places the disc of particle k (reference normal N, any length) at time t. Returns the number of links
   // it broke. Rows to rebuild accumulate until rebuild() is called.
   int crack(std::size_t k, const Eigen::Vector3d& normal_ref, double time_s);
@@ -92,6 +99,8 @@ class LinkBreaker {
   meshfree::PointShape scratch_;
   std::int64_t rebuilt_total_ = 0, free_particles_ = 0;
   double gradient_ref_ = 0, gradient_growth_ = 1;
+  double disc_radius_m_ = std::numeric_limits<double>::infinity();
+  std::vector<double> crack_time_;
   double row_gradient(std::size_t i) const;
 
   void break_entry(std::size_t a, std::int64_t k, double time_s);

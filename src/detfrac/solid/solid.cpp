@@ -46,6 +46,7 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   inner_normal_ = tube.inner_normal;
   const double ds = std::sqrt(c.tube.mean_radius_m() * tube.lattice.dtheta_rad * tube.lattice.dz_m);
   stab_c_ = c.meshfree.stabilisation * c.material.youngs_modulus_Pa / (ds * ds);
+  spacing_m_ = ds;
 
   if (c.material.model == MaterialModel::thermo_viscoplastic) {
     vp_.emplace(material::viscoplastic_params(c));
@@ -278,6 +279,12 @@ void Solid::attach_fracture(fracture::LinkBreaker* breaker, FractureCriterion cr
   measure_.assign(x_.size(), -std::numeric_limits<double>::infinity());
   // The plastic-strain criterion needs no stress screen: ε̄ is read directly.
   screen_Pa_ = breaker && criterion == FractureCriterion::max_principal ? threshold_Pa : -1;
+  if (breaker) breaker->set_disc_radius(kDiscRadiusSpacings * spacing_m_);
+  // Rayleigh wave speed (Viktorov's approximation c_R ≈ c_s (0.862 + 1.14ν)/(1 + ν)).
+  const double nu = case_.material.poisson_ratio;
+  const double c_s =
+      std::sqrt(case_.material.youngs_modulus_Pa / (2 * (1 + nu) * case_.material.density_kg_m3));
+  rayleigh_m_s_ = c_s * (0.862 + 1.14 * nu) / (1 + nu);
   forces_current_ = false;
 }
 
@@ -305,6 +312,18 @@ void Solid::refresh_rows(const std::vector<std::size_t>& rows) {
     }
 }
 
+bool Solid::crack_front_reached(std::size_t i) const {
+  // A crack cannot reach particle i from a cracked neighbour j faster than the Rayleigh wave: link
+  // breaking itself has no speed limit (a tip may advance a support per step), and without this bound the
+  // numerical crack outruns every release wave. Nucleation away from cracks is not restricted.
+  for (auto k = nbrs_.offset[i]; k < nbrs_.offset[i + 1]; ++k) {
+    const auto j = static_cast<std::size_t>(nbrs_.index[static_cast<std::size_t>(k)]);
+    if (j == i || !breaker_->cracked(j)) continue;
+    if (t_ - breaker_->crack_time_s(j) < (X_[i] - X_[j]).norm() / rayleigh_m_s_) return false;
+  }
+  return true;
+}
+
 void Solid::handle_fracture(PhaseTimers& timers) {
   const std::size_t n = x_.size();
   {
@@ -319,6 +338,7 @@ void Solid::handle_fracture(PhaseTimers& timers) {
       }
       if (breaker_->cracked(i)) continue;
       if (criterion_ == FractureCriterion::max_principal && !screen_[i]) continue;
+      if (!crack_front_reached(i)) continue;
       if (criterion_ == FractureCriterion::plastic_strain && plastic_strain(i) < critical_plastic_strain_)
         continue;
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;

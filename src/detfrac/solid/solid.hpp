@@ -106,6 +106,8 @@ class Solid {
   void refresh_hot_tables();  // float copies of the shape table and b_J, after any change of the table
   void refresh_rows(const std::vector<std::size_t>& rows);  // the same for rows rebuilt after fracture
   void handle_fracture(PhaseTimers& timers);
+  bool crack_front_reached(std::size_t i) const;
+  static constexpr double kDiscRadiusSpacings = 1.0;  // crack disc radius over the in-plane spacing
   void compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
                       std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers, Mode mode = Mode::advance);
   void apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const;
@@ -142,7 +144,8 @@ class Solid {
   fracture::LinkBreaker* breaker_ = nullptr;
   FractureCriterion criterion_ = FractureCriterion::max_principal;
   double fracture_threshold_Pa_ = 0, critical_plastic_strain_ = 0;
-  double screen_Pa_ = -1;             // < 0: no screening in the kinematics loop
+  double screen_Pa_ = -1;  // < 0: no screening in the kinematics loop
+  double rayleigh_m_s_ = 0, spacing_m_ = 0;
   std::vector<std::uint8_t> screen_;  // per particle: the criterion may hold
   struct Candidate {
     std::size_t i;
