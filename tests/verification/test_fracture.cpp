@@ -4,10 +4,11 @@
 //    particle's own links to the + side included), both directions of each;
 //  * after that, the MLS functions of every rebuilt particle still reproduce linear fields exactly
 //    (Σ N_J = 1, Σ N_J X_J = X_I, Σ X_J ⊗ ∇N_J = I) over its remaining neighbours, and every broken link
-//    carries zero N and ∇N in both directions (no coupling across the crack); the run then stays finite;
+//    carries zero N and ∇N in both directions (no coupling across the crack); the rebuild leaves the stored
+//    energy unchanged (F and r are continued across it); the run then stays finite;
 //  * with the threshold above the peak stress of a run, not one link breaks.
 // DISABLED_ (issue 6, open): the intact pulled tube is expected to sever in one circumferential crack; today
-// the whole tube fragments once σ1 reaches the threshold (see the closing note of session 2).
+// the whole tube fragments once σ1 reaches the threshold, at 10, 2 and 0.25 m/s (docs/theory.md §6b).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -188,6 +189,10 @@ TEST(Fracture, OneDiscBreaksCrossingLinksAndKeepsReproduction) {
   EXPECT_LT(worst, 1e-10) << "linear reproduction after breaking";
   EXPECT_EQ(worst_dead, 0.0) << "a broken link still couples its particles";
   for (const auto& xi : sim.solid->position()) ASSERT_TRUE(xi.allFinite());
+  // F and the stabilisation residual are continued across the rebuild, so the rebuild itself neither stores
+  // nor releases energy (exact up to round-off).
+  const auto& en = sim.solid->energies();
+  EXPECT_LT(std::abs(en.fracture_J), 1e-9 * en.strain_energy_J) << "the rebuild changed the stored energy";
   std::printf("one disc: %d links broken (independent count %d), %d rebuilt particles, reproduction %.2e\n",
               n_broken, expected, checked, worst);
   RecordProperty("reproduction_after_breaking", std::to_string(worst));

@@ -154,6 +154,22 @@ void Solid::apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const {
   for (auto i : fixed_list_) constrain(static_cast<std::size_t>(i), v[static_cast<std::size_t>(i)], vz);
 }
 
+void Solid::row_kinematics(std::size_t i, Eigen::Matrix3d& F, Eigen::Vector3d& r) const {
+  const auto& off = nbrs_.offset;
+  const auto& idx = nbrs_.index;
+  const Eigen::Vector3d ui = u_[i];
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();  // ∇_X u
+  r.setZero();                                  // u_I − Σ N_J u_J = −Σ N_J (u_J − u_I)
+  for (auto k = off[i]; k < off[i + 1]; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const Eigen::Vector4d a = kin_[uk].cast<double>();
+    const Eigen::Vector3d du = u_[static_cast<std::size_t>(idx[uk])] - ui;
+    H.noalias() += du * a.tail<3>().transpose();
+    r.noalias() -= a[0] * du;
+  }
+  F = Eigen::Matrix3d::Identity() + H;
+}
+
 void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
                            std::vector<Eigen::Vector3d>& f_int, std::vector<Eigen::Vector3d>& f_ext,
                            PhaseTimers* timers, Mode mode) {
@@ -171,17 +187,13 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
       for (std::size_t i = 0; i < n; ++i) u_[i] = x[i] - X_[i];
 #pragma omp for schedule(static) reduction(+ : energy)
       for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3d ui = u_[i];
-        Eigen::Matrix3d H = Eigen::Matrix3d::Zero();  // ∇_X u
-        Eigen::Vector3d r = Eigen::Vector3d::Zero();  // u_I − Σ N_J u_J = −Σ N_J (u_J − u_I)
-        for (auto k = off[i]; k < off[i + 1]; ++k) {
-          const auto uk = static_cast<std::size_t>(k);
-          const Eigen::Vector4d a = kin_[uk].cast<double>();
-          const Eigen::Vector3d du = u_[static_cast<std::size_t>(idx[uk])] - ui;
-          H.noalias() += du * a.tail<3>().transpose();
-          r.noalias() -= a[0] * du;
+        Eigen::Matrix3d F;
+        Eigen::Vector3d r;
+        row_kinematics(i, F, r);
+        if (!corrected_.empty() && corrected_[i]) {
+          F = F * Fc_[i];
+          r += rc_[i];
         }
-        const Eigen::Matrix3d F = Eigen::Matrix3d::Identity() + H;
         F_[i] = F;
         Eigen::Matrix3d P;
         bool ok = true;
@@ -375,12 +387,31 @@ void Solid::handle_fracture(PhaseTimers& timers) {
   refresh_rows(rows);
   // Leapfrog with a shorter step from here on (a first-order blip at the change, once per growth).
   dt_ = std::min(dt_, dt_base_ / breaker_->gradient_growth());
+  // A rebuilt row describes the same material with other shape functions: F and the stabilisation residual
+  // are kept continuous at the break, F = F_new(x) F_new(x_b)⁻¹ F(x_b) and r = r_new(x) − r_new(x_b) +
+  // r(x_b), so breaking releases no energy by itself and later increments use the new, one-sided functions.
+  // (Recomputing F outright from the one-sided functions in a deformed body raised the stored energy at
+  // every rebuild and fed a fragmentation cascade.) A particle cut loose carries no stress.
+  if (corrected_.empty()) {
+    corrected_.assign(x_.size(), 0);
+    Fc_.assign(x_.size(), Eigen::Matrix3d::Identity());
+    rc_.assign(x_.size(), Eigen::Vector3d::Zero());
+  }
+  for (auto i : rows) {
+    Eigen::Matrix3d F_new;
+    Eigen::Vector3d r_new;
+    row_kinematics(i, F_new, r_new);
+    if (shapes_.basis_terms[i] == 0 || !(std::abs(F_new.determinant()) > 0)) {
+      Fc_[i].setIdentity();
+      rc_[i].setZero();
+    } else {
+      Fc_[i] = F_new.inverse() * F_[i];
+      rc_[i] = cR_[i] / stab_c_ - r_new;
+    }
+    corrected_[i] = 1;
+  }
   const double U_before = strain_energy_;
   compute_forces(x_, t_, f_int_, f_ext_, &timers, Mode::refresh);
-  // The rebuilt rows see a new F at the same positions: a change of the kinematic description, not a
-  // deformation, so the viscoplastic state is carried over and its committed F follows.
-  if (vp_)
-    for (auto i : rows) F_committed_[i] = F_[i];
   if (energy_.hyperelastic) energy_.fracture_J += U_before - strain_energy_;
 }
 

@@ -107,6 +107,8 @@ class Solid {
   void refresh_rows(const std::vector<std::size_t>& rows);  // the same for rows rebuilt after fracture
   void handle_fracture(PhaseTimers& timers);
   bool crack_front_reached(std::size_t i) const;
+  // F_I and r_I of row i from the float tables and the current u_ (no fracture correction).
+  void row_kinematics(std::size_t i, Eigen::Matrix3d& F, Eigen::Vector3d& r) const;
   static constexpr double kDiscRadiusSpacings = 1.0;  // crack disc radius over the in-plane spacing
   void compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
                       std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers, Mode mode = Mode::advance);
@@ -154,6 +156,10 @@ class Solid {
   };
   std::vector<Candidate> candidates_;
   std::vector<double> measure_;  // of this step's candidates, −∞ elsewhere
+  // Continuity corrections of rebuilt rows (handle_fracture): F = F_kin Fc, r = r_kin + rc.
+  std::vector<std::uint8_t> corrected_;
+  std::vector<Eigen::Matrix3d> Fc_;
+  std::vector<Eigen::Vector3d> rc_;
   std::vector<std::int32_t> inner_;
   std::vector<double> inner_area_;
   std::vector<Eigen::Vector3d> inner_normal_;
