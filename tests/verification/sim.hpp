@@ -38,7 +38,8 @@ struct Sim {
                                                         setup.support, setup.neighbours, setup.shapes,
                                                         c().meshfree.basis);
       solid->attach_fracture(breaker.get(), c().fracture.criterion,
-                             c().fracture.threshold_factor * c().material.yield_stress_Pa, 0.1);
+                             c().fracture.threshold_factor * c().material.yield_stress_Pa,
+                             c().fracture.critical_plastic_strain);
     }
     dt_crit = solid->critical_time_step();
     solid->set_time_step(deck.value.time.safety * dt_crit);

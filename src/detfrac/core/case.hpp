@@ -98,6 +98,7 @@ struct Case {
     bool enabled;
     FractureCriterion criterion;
     double threshold_factor;
+    double critical_plastic_strain;
   } fracture{};
 
   struct {
