@@ -34,9 +34,9 @@ struct Sim {
     probes = std::make_unique<solid::ProbeSet>(deck.value, setup.tube.position_m, setup.cyl,
                                                setup.tube.volume_m3, setup.support);
     if (c().fracture.enabled) {
-      breaker = std::make_unique<fracture::LinkBreaker>(setup.tube.position_m, setup.cyl, setup.tube.volume_m3,
-                                                        setup.support, setup.neighbours, setup.shapes,
-                                                        c().meshfree.basis);
+      breaker = std::make_unique<fracture::LinkBreaker>(setup.tube.position_m, setup.cyl,
+                                                        setup.tube.volume_m3, setup.support, setup.neighbours,
+                                                        setup.shapes, c().meshfree.basis);
       solid->attach_fracture(breaker.get(), c().fracture.criterion,
                              c().fracture.threshold_factor * c().material.yield_stress_Pa,
                              c().fracture.critical_plastic_strain);

@@ -21,10 +21,11 @@ TEST(Plastic, PulledTubeFollowsUniaxialReference) {
   // 4 m/s over 40 mm: ε̇ = 100 1/s, so the elastic jump ρ c v ≈ 55 MPa is ramped over 40 µs (five axial
   // transits) and the wall yields quasi-statically; mid-length is six bending lengths √(Rh)/1.28 from the
   // held end, where Poisson contraction is restrained.
-  Sim sim({"tube.length=\"40 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
-           "material.model=\"thermo_viscoplastic\"", "boundary.downstream_velocity=\"4 m/s\"",
-           "boundary.ramp=\"40 us\"", "time.end=\"220 us\"",
-           R"(probe=[{name="ez", z="20 mm", theta="90 deg", quantity="axial_strain"}, {name="s", z="20 mm", theta="90 deg", quantity="effective_stress"}, {name="ep", z="20 mm", theta="90 deg", quantity="plastic_strain"}, {name="T", z="20 mm", theta="90 deg", quantity="temperature"}])"});
+  Sim sim(
+      {"tube.length=\"40 mm\"", "tube.ends=\"free\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"",
+       "material.model=\"thermo_viscoplastic\"", "boundary.downstream_velocity=\"4 m/s\"",
+       "boundary.ramp=\"40 us\"", "time.end=\"220 us\"",
+       R"(probe=[{name="ez", z="20 mm", theta="90 deg", quantity="axial_strain"}, {name="s", z="20 mm", theta="90 deg", quantity="effective_stress"}, {name="ep", z="20 mm", theta="90 deg", quantity="plastic_strain"}, {name="T", z="20 mm", theta="90 deg", quantity="temperature"}])"});
   std::vector<double> t, ez, s, ep, T;
   sim.run([&](double time, const std::vector<double>& v) {
     t.push_back(time);

@@ -108,8 +108,8 @@ struct Case {
     bool only;  // a gas-only run: the detonation in the rigid tube, no solid
     double resolution_m, cfl, ignition_length_m, ignition_pressure_factor, burn_threshold;
     double activation_energy, half_reaction_length_m;  // arrhenius: E_A in units of p0/rho0; L_1/2
-    double gamma, heat_release_J_kg;                    // 0: the C2H4 + 3 O2 one-gamma fit
-    double end_time_s;                                  // 0: automatic
+    double gamma, heat_release_J_kg;                   // 0: the C2H4 + 3 O2 one-gamma fit
+    double end_time_s;                                 // 0: automatic
     double station_spacing_m, record_interval_s;
   } gas{};
 

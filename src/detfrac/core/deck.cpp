@@ -328,10 +328,11 @@ std::vector<KeySpec> build_schema() {
   s.push_back(real("fracture.threshold_factor", "3.0", positive(),
                    "Maximum-principal threshold in multiples of `material.yield_stress` (paper: 3).",
                    [](Case& c, double v) { c.fracture.threshold_factor = v; }));
-  s.push_back(real("fracture.critical_plastic_strain", "0.12", left_open(0.0, 10.0),
-                   "Critical equivalent plastic strain of `criterion = \"plastic_strain\"` (6061-T6 elongation "
-                   "10-12 %; methods.md §2.7).",
-                   [](Case& c, double v) { c.fracture.critical_plastic_strain = v; }));
+  s.push_back(
+      real("fracture.critical_plastic_strain", "0.12", left_open(0.0, 10.0),
+           "Critical equivalent plastic strain of `criterion = \"plastic_strain\"` (6061-T6 elongation "
+           "10-12 %; methods.md §2.7).",
+           [](Case& c, double v) { c.fracture.critical_plastic_strain = v; }));
   // [gas]
   s.push_back(enumeration("gas.solver", {"particles", "finite_volume"}, "particles",
                           "Rigid-tube detonation solver: meshfree Lagrangian particles (the paper's) or "
