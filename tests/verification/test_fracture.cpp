@@ -75,6 +75,12 @@ Reproduction check_reproduction(const Sim& sim) {
   return out;
 }
 
+void expect_reproduction(const Reproduction& rep, int min_checked) {
+  EXPECT_GT(rep.checked, min_checked);
+  EXPECT_LT(rep.worst, 1e-10) << "linear reproduction after breaking";
+  EXPECT_EQ(rep.worst_dead, 0.0) << "a broken link still couples its particles";
+}
+
 }  // namespace
 
 TEST(Fracture, DISABLED_PulledTubeSeversCircumferentially) {
@@ -107,11 +113,9 @@ TEST(Fracture, DISABLED_PulledTubeSeversCircumferentially) {
   RecordProperty("theta_extent_deg", std::to_string(biggest.theta_extent_deg));
 
   const auto rep = check_reproduction(sim);
+  expect_reproduction(rep, 50);
   const int checked = rep.checked;
-  const double worst = rep.worst, worst_dead = rep.worst_dead;
-  EXPECT_GT(checked, 50);
-  EXPECT_LT(worst, 1e-10) << "linear reproduction after breaking";
-  EXPECT_EQ(worst_dead, 0.0) << "a broken link still couples its particles";
+  const double worst = rep.worst;
   EXPECT_LT(sim.solid->energies().balance_error(), 0.01) << "energy balance with breaking";
   std::printf("reproduction after breaking: %d particles, worst %.2e; energy balance %.2e, released %.3g J\n",
               checked, worst, sim.solid->energies().balance_error(), sim.solid->energies().fracture_J);
@@ -183,11 +187,9 @@ TEST(Fracture, OneDiscBreaksCrossingLinksAndKeepsReproduction) {
       ASSERT_NE(sh.basis_terms[i], 0) << "one disc must not cut a particle loose";
     }
   const auto rep = check_reproduction(sim);
+  expect_reproduction(rep, 20);
   const int checked = rep.checked;
-  const double worst = rep.worst, worst_dead = rep.worst_dead;
-  EXPECT_GT(checked, 20);
-  EXPECT_LT(worst, 1e-10) << "linear reproduction after breaking";
-  EXPECT_EQ(worst_dead, 0.0) << "a broken link still couples its particles";
+  const double worst = rep.worst;
   for (const auto& xi : sim.solid->position()) ASSERT_TRUE(xi.allFinite());
   // F and the stabilisation residual are continued across the rebuild, so the rebuild itself neither stores
   // nor releases energy (exact up to round-off).

@@ -69,14 +69,21 @@ struct ShockRun {
   std::vector<double> t, xs, ps;
 };
 
-// Finite volume in the frame of the CJ shock: x ∈ [−40, 10], shock at 0.
-ShockRun run_fv(double E, double k, double t_end) {
-  const Znd z(E, k);
+// The Henrick–Aslam–Powers gas (γ, q of this file) with one-step Arrhenius (E, k); geometry left to the
+// caller.
+Problem hap_gas(double E, double k) {
   Problem pb;
   pb.eos = {kG, kQ};
   pb.reaction.kind = ReactionKind::arrhenius;
   pb.reaction.k_1_s = k;
   pb.reaction.ea_J_kg = E;
+  return pb;
+}
+
+// Finite volume in the frame of the CJ shock: x ∈ [−40, 10], shock at 0.
+ShockRun run_fv(double E, double k, double t_end) {
+  const Znd z(E, k);
+  Problem pb = hap_gas(E, k);
   pb.x0_m = -40;
   pb.x1_m = 10;
   pb.cells = 1000;  // 20 per L½
@@ -161,11 +168,7 @@ TEST(GasZnd, FiniteVolumePulsatesAtE27) {
 TEST(GasZnd, ParticlesSteadyAtE25) {
   const double E = 25, k = 35.955584760859722;
   const Znd z(E, k);
-  Problem pb;
-  pb.eos = {kG, kQ};
-  pb.reaction.kind = ReactionKind::arrhenius;
-  pb.reaction.k_1_s = k;
-  pb.reaction.ea_J_kg = E;
+  Problem pb = hap_gas(E, k);
   pb.x0_m = 0;
   pb.x1_m = 60;
   pb.cells = 1200;  // 20 per L½ ahead of the shock (more behind it, where the gas is compressed)
