@@ -21,7 +21,8 @@ struct Sim {
   std::unique_ptr<load::WallPressure> load;
   std::unique_ptr<solid::Solid> solid;
   std::unique_ptr<solid::ProbeSet> probes;
-  std::unique_ptr<fracture::LinkBreaker> breaker;  // when fracture.enabled
+  run::FractureModel fracture;               // when fracture.enabled
+  fracture::LinkBreaker* breaker = nullptr;  // fracture.breaker
   PhaseTimers timers;
   double dt_crit = 0;
 
@@ -33,14 +34,8 @@ struct Sim {
     solid = std::make_unique<solid::Solid>(deck.value, setup.tube, setup.neighbours, setup.shapes, *load);
     probes = std::make_unique<solid::ProbeSet>(deck.value, setup.tube.position_m, setup.cyl,
                                                setup.tube.volume_m3, setup.support);
-    if (c().fracture.enabled) {
-      breaker = std::make_unique<fracture::LinkBreaker>(setup.tube.position_m, setup.cyl,
-                                                        setup.tube.volume_m3, setup.support, setup.neighbours,
-                                                        setup.shapes, c().meshfree.basis);
-      solid->attach_fracture(breaker.get(), c().fracture.criterion,
-                             c().fracture.threshold_factor * c().material.yield_stress_Pa,
-                             c().fracture.critical_plastic_strain);
-    }
+    fracture = run::attach_fracture(deck.value, setup, *solid);
+    breaker = fracture.breaker.get();
     dt_crit = solid->critical_time_step();
     solid->set_time_step(deck.value.time.safety * dt_crit);
   }

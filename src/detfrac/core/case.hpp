@@ -99,6 +99,7 @@ struct Case {
     FractureCriterion criterion;
     double threshold_factor;
     double critical_plastic_strain;
+    double energy_J_m2;  // G_c of the cohesive law; 0: links break at once (the paper)
   } fracture{};
 
   struct {

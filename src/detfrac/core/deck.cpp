@@ -333,6 +333,14 @@ std::vector<KeySpec> build_schema() {
            "Critical equivalent plastic strain of `criterion = \"plastic_strain\"` (6061-T6 elongation "
            "10-12 %; methods.md §2.7).",
            [](Case& c, double v) { c.fracture.critical_plastic_strain = v; }));
+  s.push_back(quantity(
+      "fracture.energy", energy_per_area(), "\"0 J/m^2\"", non_negative(),
+      "Fracture energy G_c of an extrinsic linear cohesive law on each crack disc (Camacho & Ortiz 1996): "
+      "the "
+      "links still break when the criterion holds, but the force they carried is kept and softens to zero "
+      "as the crack opens, dissipating G_c per unit crack area. 0: links break at once and release their "
+      "force (the paper). 6061-T6 thin sheet: 10-30 kJ/m^2 (methods.md §5).",
+      [](Case& c, double v) { c.fracture.energy_J_m2 = v; }));
   // [gas]
   s.push_back(enumeration("gas.solver", {"particles", "finite_volume"}, "particles",
                           "Rigid-tube detonation solver: meshfree Lagrangian particles (the paper's) or "

@@ -217,6 +217,10 @@ Dimension inverse_temperature() {
   return make(0, 0, 0, -1, 0);
 }
 
+Dimension energy_per_area() {
+  return make(0, 1, -2, 0, 0);
+}
+
 Dimension operator*(const Dimension& a, const Dimension& b) {
   Dimension r;
   for (std::size_t i = 0; i < r.exponent.size(); ++i) r.exponent[i] = a.exponent[i] + b.exponent[i];
@@ -268,6 +272,7 @@ std::string describe(const Dimension& d) {
       {specific_heat(), "specific heat"},
       {specific_energy(), "specific energy"},
       {inverse_temperature(), "inverse temperature"},
+      {energy_per_area(), "energy per area"},
   };
   for (const auto& [dim, name] : named)
     if (dim == d) return name;
@@ -289,6 +294,7 @@ std::string si_unit(const Dimension& d) {
       {specific_heat(), "J/(kg K)"},
       {specific_energy(), "J/kg"},
       {inverse_temperature(), "1/K"},
+      {energy_per_area(), "J/m^2"},
   };
   for (const auto& [dim, name] : named)
     if (dim == d) return name;

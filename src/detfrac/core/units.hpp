@@ -30,6 +30,7 @@ Dimension rate();                 // 1/s
 Dimension specific_heat();        // J/(kg K)
 Dimension specific_energy();      // J/kg
 Dimension inverse_temperature();  // 1/K
+Dimension energy_per_area();      // J/m^2 (fracture energy)
 
 Dimension operator*(const Dimension& a, const Dimension& b);
 Dimension power(const Dimension& a, int n);

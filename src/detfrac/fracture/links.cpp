@@ -51,6 +51,7 @@ LinkBreaker::LinkBreaker(const std::vector<Eigen::Vector3d>& X, const meshfree::
   stamp_.assign(n, 0);
   side_.assign(n, 0.0);
   crack_time_.assign(n, std::numeric_limits<double>::infinity());
+  normal_.assign(n, Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < n; ++i) gradient_ref_ = std::max(gradient_ref_, row_gradient(i));
 }
 
@@ -72,8 +73,10 @@ void LinkBreaker::break_entry(std::size_t a, std::int64_t k, double time_s) {
   alive_[static_cast<std::size_t>(shapes_.transpose[uk])] = 0;
   ++broken_count_[a];
   ++broken_count_[b];
+  const double separated = delayed_separation_ ? std::numeric_limits<double>::infinity() : time_s;
   broken_.push_back(
-      {static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), time_s, 0.5 * (X_[a] + X_[b])});
+      {static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), time_s, 0.5 * (X_[a] + X_[b]), separated});
+  if (!delayed_separation_) ++separated_;
   for (auto p : {a, b})
     if (!dirty_[p]) {
       dirty_[p] = 1;
@@ -88,6 +91,7 @@ int LinkBreaker::crack(std::size_t k, const Eigen::Vector3d& normal_ref, double 
   const double len = normal_ref.norm();
   if (!(len > 0)) return 0;
   const Eigen::Vector3d N = normal_ref / len;
+  normal_[k] = N;
   // Points within this distance of the plane (lattice points coplanar with X_k, up to round-off) count as
   // on k's side, so a plane through a lattice column cannot leave that column bridging the crack.
   const double eps = 1e-9 * support_.max_axis_m();
@@ -126,6 +130,15 @@ int LinkBreaker::crack(std::size_t k, const Eigen::Vector3d& normal_ref, double 
   return count;
 }
 
+void LinkBreaker::separate(std::int64_t begin, std::int64_t end, double time_s) {
+  for (auto k = begin; k < end; ++k) {
+    auto& l = broken_[static_cast<std::size_t>(k)];
+    if (std::isfinite(l.separated_s)) continue;
+    l.separated_s = time_s;
+    ++separated_;
+  }
+}
+
 int LinkBreaker::cut_loose(std::size_t k, double time_s) {
   cracked_[k] = 1;
   crack_time_[k] = std::min(crack_time_[k], time_s);
@@ -136,6 +149,9 @@ int LinkBreaker::cut_loose(std::size_t k, double time_s) {
     break_entry(k, e, time_s);
     ++count;
   }
+  // A fragment carries no stress: nothing for a tie to hold.
+  separate(static_cast<std::int64_t>(broken_.size()) - count, static_cast<std::int64_t>(broken_.size()),
+           time_s);
   return count;
 }
 
@@ -179,6 +195,8 @@ bool LinkBreaker::severed(const std::vector<std::int32_t>& end_a,
       if (static_cast<std::size_t>(j) > i && alive_[static_cast<std::size_t>(e)])
         uf.join(static_cast<std::int32_t>(i), j);
     }
+  for (const auto& l : broken_)
+    if (!std::isfinite(l.separated_s)) uf.join(l.a, l.b);
   std::vector<std::int32_t> roots;
   for (auto a : end_a) roots.push_back(uf.find(a));
   std::sort(roots.begin(), roots.end());
@@ -189,9 +207,11 @@ bool LinkBreaker::severed(const std::vector<std::int32_t>& end_a,
 
 std::vector<Crack> LinkBreaker::cracks() const {
   UnionFind uf(nbrs_.rows());
-  for (const auto& l : broken_) uf.join(l.a, l.b);
+  for (const auto& l : broken_)
+    if (std::isfinite(l.separated_s)) uf.join(l.a, l.b);
   std::map<std::int32_t, std::vector<std::size_t>> groups;  // ordered: clusters come out by lowest particle
-  for (std::size_t k = 0; k < broken_.size(); ++k) groups[uf.find(broken_[k].a)].push_back(k);
+  for (std::size_t k = 0; k < broken_.size(); ++k)
+    if (std::isfinite(broken_[k].separated_s)) groups[uf.find(broken_[k].a)].push_back(k);
   std::vector<Crack> out;
   for (const auto& [root, members] : groups) {
     Crack c;
@@ -212,7 +232,7 @@ std::vector<Crack> LinkBreaker::cracks() const {
       if (first) {
         c.z_min_m = c.z_max_m = m.z();
         c.theta_min_deg = c.theta_max_deg = th;
-        c.first_time_s = c.last_time_s = l.time_s;
+        c.first_time_s = c.last_time_s = l.separated_s;
         c.tip_low_m = c.tip_high_m = m;
         first = false;
         continue;
@@ -221,10 +241,38 @@ std::vector<Crack> LinkBreaker::cracks() const {
       if (m.z() > c.z_max_m) c.z_max_m = m.z(), c.tip_high_m = m;
       c.theta_min_deg = std::min(c.theta_min_deg, th);
       c.theta_max_deg = std::max(c.theta_max_deg, th);
-      c.first_time_s = std::min(c.first_time_s, l.time_s);
-      c.last_time_s = std::max(c.last_time_s, l.time_s);
+      c.first_time_s = std::min(c.first_time_s, l.separated_s);
+      c.last_time_s = std::max(c.last_time_s, l.separated_s);
     }
     c.theta_extent_deg = c.theta_max_deg - c.theta_min_deg;
+    std::vector<std::size_t> by_time(members);
+    std::sort(by_time.begin(), by_time.end(),
+              [&](std::size_t a, std::size_t b) { return broken_[a].separated_s < broken_[b].separated_s; });
+    for (auto k : by_time) {
+      const double t = broken_[k].separated_s, z = broken_[k].midpoint_m.z();
+      if (c.tip_history.empty()) {
+        c.tip_history.push_back({t, z, z});
+        continue;
+      }
+      auto last = c.tip_history.back();
+      if (z >= last[1] && z <= last[2]) continue;
+      last[0] = t;
+      last[1] = std::min(last[1], z);
+      last[2] = std::max(last[2], z);
+      if (c.tip_history.back()[0] == t)
+        c.tip_history.back() = last;
+      else
+        c.tip_history.push_back(last);
+    }
+    for (std::size_t a = 0; a < c.tip_history.size(); ++a)
+      for (std::size_t b = a + 1; b < c.tip_history.size(); ++b) {
+        const double dt = c.tip_history[b][0] - c.tip_history[a][0];
+        if (dt < Crack::kTipSpeedWindow_s) continue;
+        const double dz =
+            std::max(c.tip_history[a][1] - c.tip_history[b][1], c.tip_history[b][2] - c.tip_history[a][2]);
+        c.tip_speed_max_m_s = std::max(c.tip_speed_max_m_s, dz / dt);
+        break;  // the shortest admissible window from a
+      }
     c.theta_min_deg = wrap_deg(c.theta_min_deg + mean_deg);
     c.theta_max_deg = wrap_deg(c.theta_max_deg + mean_deg);
     out.push_back(c);

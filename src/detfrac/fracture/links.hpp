@@ -19,6 +19,7 @@
 // union–find), and severance (the unbroken-link graph no longer joins the two end rings, union–find).
 #pragma once
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -31,8 +32,11 @@ namespace detfrac::fracture {
 
 struct BrokenLink {
   std::int32_t a, b;
-  double time_s;
+  double time_s;               // when the link was cut
   Eigen::Vector3d midpoint_m;  // reference configuration
+  // When the crack faces came apart: time_s without a cohesive law; with one (cohesive.hpp), when the tie
+  // of the link's disc opened fully, +∞ while it still holds.
+  double separated_s;
 };
 
 struct Crack {
@@ -41,6 +45,12 @@ struct Crack {
   double theta_min_deg = 0, theta_max_deg = 0, theta_extent_deg = 0;  // about the cluster's mean angle
   double first_time_s = 0, last_time_s = 0;
   Eigen::Vector3d tip_low_m = Eigen::Vector3d::Zero(), tip_high_m = Eigen::Vector3d::Zero();  // z extremes
+  // Axial extent against time: (t, z_min, z_max) whenever a separated link widened it.
+  std::vector<std::array<double, 3>> tip_history;
+  // Fastest axial tip advance over any window of at least kTipSpeedWindow (shorter windows measure the
+  // lattice, a support per event, not the crack).
+  double tip_speed_max_m_s = 0;
+  static constexpr double kTipSpeedWindow_s = 1e-6;
 };
 
 class LinkBreaker {
@@ -53,6 +63,8 @@ class LinkBreaker {
 
   bool cracked(std::size_t k) const { return cracked_[k] != 0; }
   double crack_time_s(std::size_t k) const { return crack_time_[k]; }  // +∞ until k cracks
+  // Unit reference normal of k's disc (zero until k cracks, and for a particle cut loose).
+  const Eigen::Vector3d& crack_normal(std::size_t k) const { return normal_[k]; }
   // Radius of a particle's crack disc: the links it cuts must meet its plane within this distance of X_k.
   // A disc as wide as the whole support (≈ 2.5 spacings) overlaps its neighbours' discs, and neighbours
   // cracking on parallel planes then slice the body into one-spacing slivers.
@@ -64,6 +76,12 @@ class LinkBreaker {
   int cut_loose(std::size_t k, double time_s);
   // Rebuilds the shape functions of every particle that lost a link since the last call; returns them.
   const std::vector<std::size_t>& rebuild();
+
+  // With a cohesive law a cut link still transmits its tie's force until separate() is called for it;
+  // severance, clusters and separated_links() count only separated links.
+  void set_delayed_separation(bool on) { delayed_separation_ = on; }
+  void separate(std::int64_t begin, std::int64_t end, double time_s);
+  std::int64_t separated_links() const { return separated_; }
 
   const std::vector<std::uint8_t>& alive() const { return alive_; }  // per CSR entry
   double damage(std::size_t i) const;
@@ -77,9 +95,10 @@ class LinkBreaker {
   double gradient_growth() const { return gradient_growth_; }
   static constexpr double kMaxGradientGrowth = 3.0;
 
-  // True when no chain of unbroken links joins a particle of `end_a` to one of `end_b`.
+  // True when no chain of unbroken (or cut but not yet separated) links joins a particle of `end_a` to one of
+  // `end_b`.
   bool severed(const std::vector<std::int32_t>& end_a, const std::vector<std::int32_t>& end_b) const;
-  std::vector<Crack> cracks() const;
+  std::vector<Crack> cracks() const;  // of separated links, with their separation times
 
  private:
   const std::vector<Eigen::Vector3d>& X_;
@@ -101,6 +120,9 @@ class LinkBreaker {
   double gradient_ref_ = 0, gradient_growth_ = 1;
   double disc_radius_m_ = std::numeric_limits<double>::infinity();
   std::vector<double> crack_time_;
+  std::vector<Eigen::Vector3d> normal_;
+  bool delayed_separation_ = false;
+  std::int64_t separated_ = 0;
   double row_gradient(std::size_t i) const;
 
   void break_entry(std::size_t a, std::int64_t k, double time_s);

@@ -47,6 +47,9 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   const double ds = std::sqrt(c.tube.mean_radius_m() * tube.lattice.dtheta_rad * tube.lattice.dz_m);
   stab_c_ = c.meshfree.stabilisation * c.material.youngs_modulus_Pa / (ds * ds);
   spacing_m_ = ds;
+  h_r_m_ = tube.lattice.dr_m;
+  h_theta_m_ = c.tube.mean_radius_m() * tube.lattice.dtheta_rad;
+  h_z_m_ = tube.lattice.dz_m;
 
   if (c.material.model == MaterialModel::thermo_viscoplastic) {
     vp_.emplace(material::viscoplastic_params(c));
@@ -281,9 +284,13 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
   }
 }
 
-void Solid::attach_fracture(fracture::LinkBreaker* breaker, FractureCriterion criterion, double threshold_Pa,
+void Solid::attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZones* cohesive,
+                            FractureCriterion criterion, double threshold_Pa,
                             double critical_plastic_strain) {
   breaker_ = breaker;
+  cohesive_ = breaker && cohesive && cohesive->energy_J_m2() > 0 ? cohesive : nullptr;
+  if (breaker) breaker->set_delayed_separation(cohesive_ != nullptr);
+  f_coh_.assign(x_.size(), Eigen::Vector3d::Zero());
   criterion_ = criterion;
   fracture_threshold_Pa_ = threshold_Pa;
   critical_plastic_strain_ = critical_plastic_strain;
@@ -324,16 +331,31 @@ void Solid::refresh_rows(const std::vector<std::size_t>& rows) {
     }
 }
 
-bool Solid::crack_front_reached(std::size_t i) const {
-  // A crack cannot reach particle i from a cracked neighbour j faster than the Rayleigh wave: link
-  // breaking itself has no speed limit (a tip may advance a support per step), and without this bound the
-  // numerical crack outruns every release wave. Nucleation away from cracks is not restricted.
+bool Solid::may_crack(std::size_t i, const Eigen::Vector3d& N) const {
+  const Eigen::Vector3d n = N.normalized();
   for (auto k = nbrs_.offset[i]; k < nbrs_.offset[i + 1]; ++k) {
     const auto j = static_cast<std::size_t>(nbrs_.index[static_cast<std::size_t>(k)]);
     if (j == i || !breaker_->cracked(j)) continue;
+    // A crack cannot reach i from a cracked neighbour j faster than the Rayleigh wave: link breaking
+    // itself has no speed limit (a tip may advance a support per step), and without this bound the
+    // numerical crack outruns every release wave.
     if (t_ - breaker_->crack_time_s(j) < (X_[i] - X_[j]).norm() / rayleigh_m_s_) return false;
+    // No disc parallel to a neighbour's and off its plane: two parallel discs a spacing apart cut out a
+    // one-spacing slab whose particles see only one-sided supports on both faces (slivers; they shatter
+    // the body under a uniform stress). A crack grows in its own plane or turns; parallel cracks stay a
+    // support apart.
+    const Eigen::Vector3d& nj = breaker_->crack_normal(j);
+    if (std::abs(nj.dot(n)) > kParallelCos &&
+        std::abs(nj.dot(X_[i] - X_[j])) > 0.5 * lattice_spacing_along(X_[j], nj))
+      return false;
   }
   return true;
+}
+
+double Solid::lattice_spacing_along(const Eigen::Vector3d& X, const Eigen::Vector3d& n) const {
+  const Eigen::Vector3d er = Eigen::Vector3d(X.x(), X.y(), 0.0).normalized();
+  const Eigen::Vector3d et(-er.y(), er.x(), 0.0);
+  return 1.0 / (std::abs(n.dot(er)) / h_r_m_ + std::abs(n.dot(et)) / h_theta_m_ + std::abs(n.z()) / h_z_m_);
 }
 
 void Solid::handle_fracture(PhaseTimers& timers) {
@@ -350,7 +372,6 @@ void Solid::handle_fracture(PhaseTimers& timers) {
       }
       if (breaker_->cracked(i)) continue;
       if (criterion_ == FractureCriterion::max_principal && !screen_[i]) continue;
-      if (!crack_front_reached(i)) continue;
       if (criterion_ == FractureCriterion::plastic_strain && plastic_strain(i) < critical_plastic_strain_)
         continue;
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
@@ -358,8 +379,10 @@ void Solid::handle_fracture(PhaseTimers& timers) {
       const double s1 = eig.eigenvalues()(2);
       if (criterion_ == FractureCriterion::max_principal && s1 < fracture_threshold_Pa_) continue;
       // Crack plane normal: the principal direction, mapped to the reference configuration (N ∝ Fᵀn).
+      const Eigen::Vector3d normal_ref = F_[i].transpose() * eig.eigenvectors().col(2);
+      if (!may_crack(i, normal_ref)) continue;
       const double measure = criterion_ == FractureCriterion::max_principal ? s1 : plastic_strain(i);
-      candidates_.push_back({i, measure, F_[i].transpose() * eig.eigenvectors().col(2)});
+      candidates_.push_back({i, measure, normal_ref});
       measure_[i] = measure;
     }
     // Only a local maximum of the measure among the candidates of its support cracks in a step (ties to
@@ -375,7 +398,10 @@ void Solid::handle_fracture(PhaseTimers& timers) {
         if (j == cand.i || !breaker_->alive()[static_cast<std::size_t>(k)]) continue;
         is_max = !(measure_[j] > cand.measure || (measure_[j] == cand.measure && j < cand.i));
       }
-      if (is_max) breaker_->crack(cand.i, cand.normal_ref, t_);
+      if (!is_max) continue;
+      const int cut = breaker_->crack(cand.i, cand.normal_ref, t_);
+      const std::int64_t end = breaker_->broken_links();
+      if (cut > 0) discs_.push_back({cand.i, cand.normal_ref, end - cut, end});
     }
     for (const auto& cand : candidates_) measure_[cand.i] = -std::numeric_limits<double>::infinity();
   }
@@ -383,7 +409,10 @@ void Solid::handle_fracture(PhaseTimers& timers) {
     auto s = timers.scope("fracture");
     return breaker_->rebuild();
   }();
-  if (rows.empty()) return;
+  if (rows.empty()) {
+    discs_.clear();
+    return;
+  }
   refresh_rows(rows);
   // Leapfrog with a shorter step from here on (a first-order blip at the change, once per growth).
   dt_ = std::min(dt_, dt_base_ / breaker_->gradient_growth());
@@ -411,8 +440,76 @@ void Solid::handle_fracture(PhaseTimers& timers) {
     corrected_[i] = 1;
   }
   const double U_before = strain_energy_;
+  std::vector<Eigen::Vector3d> f_before;
+  if (cohesive_ && !discs_.empty()) f_before = f_int_;
   compute_forces(x_, t_, f_int_, f_ext_, &timers, Mode::refresh);
   if (energy_.hyperelastic) energy_.fracture_J += U_before - strain_energy_;
+  if (!f_before.empty()) {
+    auto s = timers.scope("fracture");
+    insert_ties(f_before, rows);
+  }
+  discs_.clear();
+}
+
+double Solid::disc_area_m2(std::size_t k, const Eigen::Vector3d& N) const {
+  const Eigen::Vector3d n = N.normalized();
+  return volume_[k] / lattice_spacing_along(X_[k], n);
+}
+
+void Solid::insert_ties(const std::vector<Eigen::Vector3d>& f_before, const std::vector<std::size_t>& rows) {
+  // The force changed on the rebuilt rows and on every particle whose gather reads them (their
+  // neighbours). Each such particle belongs to the tie of the nearest disc placed in this step.
+  const auto& off = nbrs_.offset;
+  const auto& idx = nbrs_.index;
+  const double reach_m = 3 * case_.meshfree.support_inplane * spacing_m_;
+  std::vector<fracture::CohesiveTie> ties(discs_.size());
+  std::vector<std::uint8_t> seen(x_.size(), 0);
+  for (auto i : rows)
+    for (auto e = off[i]; e < off[i + 1]; ++e) {
+      const auto j = static_cast<std::size_t>(idx[static_cast<std::size_t>(e)]);
+      if (seen[j]) continue;
+      seen[j] = 1;
+      const Eigen::Vector3d R = f_before[j] - f_int_[j];
+      if (!(R.squaredNorm() > 0)) continue;
+      std::size_t best = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (std::size_t d = 0; d < discs_.size(); ++d) {
+        const double dist = (X_[j] - X_[discs_[d].k]).norm();
+        if (dist < best_d) best_d = dist, best = d;
+      }
+      if (best_d > reach_m) continue;
+      ties[best].particle.push_back(static_cast<std::int32_t>(j));
+      ties[best].force_N.push_back(R);
+      ties[best].x0_m.push_back(x_[j]);
+    }
+  for (std::size_t d = 0; d < discs_.size(); ++d) {
+    auto& tie = ties[d];
+    // Splitting R between nearby discs leaves each part a small net force; remove it in proportion to mass
+    // so that every tie conserves momentum by itself.
+    Eigen::Vector3d net = Eigen::Vector3d::Zero();
+    double m = 0;
+    for (std::size_t a = 0; a < tie.particle.size(); ++a) {
+      net += tie.force_N[a];
+      m += mass_[static_cast<std::size_t>(tie.particle[a])];
+    }
+    for (std::size_t a = 0; a < tie.particle.size(); ++a)
+      tie.force_N[a] -= net * (mass_[static_cast<std::size_t>(tie.particle[a])] / m);
+    tie.area_m2 = disc_area_m2(discs_[d].k, discs_[d].normal_ref);
+    tie.link_begin = discs_[d].link_begin;
+    tie.link_end = discs_[d].link_end;
+    const bool holds = !tie.particle.empty();
+    const auto begin = tie.link_begin, end = tie.link_end;
+    cohesive_->insert(std::move(tie));
+    if (!holds) breaker_->separate(begin, end, t_);
+  }
+}
+
+void Solid::cohesive_forces() {
+  if (cohesive_->inserted() == 0) return;
+  std::fill(f_coh_.begin(), f_coh_.end(), Eigen::Vector3d::Zero());
+  opened_.clear();
+  cohesive_->add_forces(x_, f_coh_, opened_);
+  for (const auto& [begin, end] : opened_) breaker_->separate(begin, end, t_);
 }
 
 void Solid::check_state() {
@@ -476,17 +573,19 @@ void Solid::step(PhaseTimers& timers) {
   }
   const double dt = dt_;
   const double c = case_.time.damping_1_s;
-  double dw_int = 0, dw_ext = 0, dw_damp = 0, dw_react = 0;
+  double dw_int = 0, dw_ext = 0, dw_damp = 0, dw_react = 0, dw_coh = 0;
+  const bool ties = cohesive_ != nullptr;
   {
     auto s = timers.scope("update");
     // The initial velocity is v_0 at t = 0, so the first kick is a half step: v_1/2 = v_0 + dt/2 a_0.
     const double kick = steps_ == 0 ? 0.5 * dt : dt;
     const double a1 = 1 - 0.5 * c * kick, a2 = 1.0 / (1 + 0.5 * c * kick);
     const double vz = pulled_end_velocity(t_ + 0.5 * dt);
-#pragma omp parallel for schedule(static) reduction(+ : dw_int, dw_ext, dw_damp, dw_react)
+#pragma omp parallel for schedule(static) reduction(+ : dw_int, dw_ext, dw_damp, dw_react, dw_coh)
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d v_old = v_half_[i];
-      Eigen::Vector3d v_new = a2 * (a1 * v_old + kick * (f_ext_[i] - f_int_[i]) / mass_[i]);
+      const Eigen::Vector3d fc = ties ? f_coh_[i] : Eigen::Vector3d::Zero();
+      Eigen::Vector3d v_new = a2 * (a1 * v_old + kick * (f_ext_[i] - f_int_[i] - fc) / mass_[i]);
       if (fixed_[i]) constrain(i, v_new, vz);
       v_half_[i] = v_new;
       const Eigen::Vector3d v_mid = 0.5 * (v_old + v_new);
@@ -495,10 +594,11 @@ void Solid::step(PhaseTimers& timers) {
       dw_int += 0.5 * du.dot(f_int_[i]);
       dw_ext += 0.5 * du.dot(f_ext_[i]);
       dw_damp += du.dot(c * mass_[i] * v_mid);
+      dw_coh += 0.5 * du.dot(fc);
       if (fixed_[i]) {
-        // Reaction that enforced the constraint: m Δv/dt = f_ext − f_int − c m v_mid + R.
+        // Reaction that enforced the constraint: m Δv/dt = f_ext − f_int − f_coh − c m v_mid + R.
         const Eigen::Vector3d R =
-            mass_[i] * (v_new - v_old) / kick - f_ext_[i] + f_int_[i] + c * mass_[i] * v_mid;
+            mass_[i] * (v_new - v_old) / kick - f_ext_[i] + f_int_[i] + fc + c * mass_[i] * v_mid;
         dw_react += du.dot(R);
       }
       x_[i] += du;
@@ -508,17 +608,23 @@ void Solid::step(PhaseTimers& timers) {
   ++steps_;
   compute_forces(x_, t_, f_int_, f_ext_, &timers);
   if (breaker_) handle_fracture(timers);
+  if (ties) {
+    auto s = timers.scope("fracture");
+    cohesive_forces();
+  }
   double ke = 0;
   {
     auto s = timers.scope("update");
-#pragma omp parallel for schedule(static) reduction(+ : dw_int, dw_ext, ke)
+#pragma omp parallel for schedule(static) reduction(+ : dw_int, dw_ext, dw_coh, ke)
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d du = dt * v_half_[i];
+      const Eigen::Vector3d fc = ties ? f_coh_[i] : Eigen::Vector3d::Zero();
       dw_int += 0.5 * du.dot(f_int_[i]);
       dw_ext += 0.5 * du.dot(f_ext_[i]);
+      dw_coh += 0.5 * du.dot(fc);
       const Eigen::Vector3d v_n =
           fixed_[i] ? v_half_[i]
-                    : Eigen::Vector3d(v_half_[i] + 0.5 * dt * (f_ext_[i] - f_int_[i]) / mass_[i]);
+                    : Eigen::Vector3d(v_half_[i] + 0.5 * dt * (f_ext_[i] - f_int_[i] - fc) / mass_[i]);
       ke += 0.5 * mass_[i] * v_n.squaredNorm();
     }
   }
@@ -528,6 +634,7 @@ void Solid::step(PhaseTimers& timers) {
   energy_.external_work_J +=
       dw_ext + dw_react;  // a prescribed end does work on the tube like an external load
   energy_.damping_work_J += dw_damp;
+  energy_.cohesive_J += dw_coh;
   energy_.scale_J = std::max(
       {energy_.scale_J, energy_.kinetic_J, energy_.strain_energy_J, std::abs(energy_.external_work_J)});
   if (steps_ % 50 == 0) check_state();

@@ -15,6 +15,7 @@
 
 #include "detfrac/core/case.hpp"
 #include "detfrac/core/timer.hpp"
+#include "detfrac/fracture/cohesive.hpp"
 #include "detfrac/fracture/links.hpp"
 #include "detfrac/geometry/tube.hpp"
 #include "detfrac/load/wall_pressure.hpp"
@@ -32,6 +33,9 @@ struct Energies {
   // Stored energy released when links break (U before − U after the rebuild, at fixed positions): the
   // link-breaking model dissipates it, so the balance counts it like damping.
   double fracture_J = 0;
+  // Work done against the cohesive ties of crack discs (fracture/cohesive.hpp): dissipated by softening,
+  // or held on their elastic unloading branch.
+  double cohesive_J = 0;
   double initial_J = 0;      // KE + U at t = 0
   bool hyperelastic = true;  // false: no stored energy function, the balance uses the internal work
   double scale_J = 0;        // running maximum of max(KE, U, |W_ext|)
@@ -40,8 +44,8 @@ struct Energies {
   // solid this measures the consistency of forces and energy and the time-integration error.
   double balance_error() const;
   double imbalance_J() const {
-    return kinetic_J + (hyperelastic ? strain_energy_J + fracture_J : internal_work_J) + damping_work_J -
-           external_work_J - initial_J;
+    return kinetic_J + (hyperelastic ? strain_energy_J + fracture_J : internal_work_J) + cohesive_J +
+           damping_work_J - external_work_J - initial_J;
   }
 };
 
@@ -94,9 +98,11 @@ class Solid {
   // copies of the rebuilt rows and re-evaluates the forces. max_principal: σ1 ≥ threshold_Pa;
   // plastic_strain: ε̄ ≥ critical_plastic_strain. A cheap Gershgorin bound on σ1 screens every particle in
   // the kinematics loop, so the eigen-decomposition runs only where the bound reaches the threshold.
-  void attach_fracture(fracture::LinkBreaker* breaker, FractureCriterion criterion, double threshold_Pa,
-                       double critical_plastic_strain);
+  // With `cohesive` (may be null) each crack disc keeps the force its links carried as a softening tie.
+  void attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZones* cohesive,
+                       FractureCriterion criterion, double threshold_Pa, double critical_plastic_strain);
   const fracture::LinkBreaker* fracture() const { return breaker_; }
+  double rayleigh_speed_m_s() const { return rayleigh_m_s_; }
 
  private:
   // advance: the material moves from the committed F to F(x) over dt (once per step); refresh: stresses of
@@ -106,7 +112,18 @@ class Solid {
   void refresh_hot_tables();  // float copies of the shape table and b_J, after any change of the table
   void refresh_rows(const std::vector<std::size_t>& rows);  // the same for rows rebuilt after fracture
   void handle_fracture(PhaseTimers& timers);
-  bool crack_front_reached(std::size_t i) const;
+  // Ties for this step's discs from the force the rebuild removed, R = f_before − f_after (cohesive.hpp).
+  void insert_ties(const std::vector<Eigen::Vector3d>& f_before, const std::vector<std::size_t>& rows);
+  void cohesive_forces();  // f_coh_ at x_, and separation of the links of ties that opened
+  // Crack area of particle k's disc with reference normal N: V_k Σ|N_a|/h_a over the lattice axes a
+  // (exact for planes normal to an axis and for planes containing one).
+  double disc_area_m2(std::size_t k, const Eigen::Vector3d& N) const;
+  // Lattice spacing along the unit direction n at X: 1 / Σ|n_a|/h_a over the radial, circumferential and
+  // axial lattice axes.
+  double lattice_spacing_along(const Eigen::Vector3d& X, const Eigen::Vector3d& n) const;
+  static constexpr double kParallelCos = 0.866;  // discs within 30° count as parallel
+  // Whether particle i may place a disc with reference normal N now (Rayleigh bound, no parallel slices).
+  bool may_crack(std::size_t i, const Eigen::Vector3d& N) const;
   // F_I and r_I of row i from the float tables and the current u_ (no fracture correction).
   void row_kinematics(std::size_t i, Eigen::Matrix3d& F, Eigen::Vector3d& r) const;
   static constexpr double kDiscRadiusSpacings = 1.0;  // crack disc radius over the in-plane spacing
@@ -144,6 +161,16 @@ class Solid {
   std::vector<Eigen::Vector3d> u_, b_;
   double strain_energy_ = 0;  // of the last compute_forces
   fracture::LinkBreaker* breaker_ = nullptr;
+  fracture::CohesiveZones* cohesive_ = nullptr;
+  std::vector<Eigen::Vector3d> f_coh_;  // tie forces (internal-force convention)
+  struct Disc {
+    std::size_t k;
+    Eigen::Vector3d normal_ref;
+    std::int64_t link_begin, link_end;
+  };
+  std::vector<Disc> discs_;  // placed in this step
+  std::vector<std::pair<std::int64_t, std::int64_t>> opened_;
+  double h_r_m_ = 0, h_theta_m_ = 0, h_z_m_ = 0;  // lattice spacings (mean radius for θ)
   FractureCriterion criterion_ = FractureCriterion::max_principal;
   double fracture_threshold_Pa_ = 0, critical_plastic_strain_ = 0;
   double screen_Pa_ = -1;  // < 0: no screening in the kinematics loop

@@ -1,0 +1,66 @@
+// cohesive.hpp — an extrinsic linear cohesive law on the crack discs of link breaking (the mission's
+// "energy-based fracture"; methods.md §5 (i): "use a linear cohesive softening on the link", G_c of
+// 6061-T6 thin sheet 10–30 kJ/m²). The law is that of Camacho & Ortiz 1996 (IJSS 33:2899) and Ortiz &
+// Pandolfi 1999 (IJNME 44:1267): a cohesive surface is inserted when the stress criterion holds, it starts
+// at the full traction the material carried, and the traction falls linearly to zero at a critical
+// opening, which dissipates G_c per unit area.
+//
+// On a particle discretisation the disc of particle K breaks a set of links, and the rebuild of the shape
+// functions removes the force R_i those links carried on each nearby particle i (R = f_int before − after,
+// at the same positions; Σ R_i = 0). A tie keeps that force field and lets it soften:
+//   f_coh,i = (1 − D) φ(q) R_i,   q = Σ_i R_i · (x_i − x_i,0) / |R|,   |R|² = Σ_i |R_i|²,
+// q the generalised opening conjugate to the tie's force pattern (R resists opening, so q grows as the
+// crack faces part), D = max(q)/q_c the damage, and q_c = 2 G_c A / |R| so that the work to open the tie
+// fully, ∫ (1 − q/q_c)|R| dq = ½ |R| q_c, is G_c times the disc's crack area A. Unloading (q < max q) is
+// elastic with a stiffness capped at |R|/(kUnloadFraction q_c): φ = clamp((q − q_max + q_u)/q_u, 0, 1),
+// q_u = kUnloadFraction q_c. So the force is continuous when links break (no sudden release, no radiated
+// shock), a tie that closes carries nothing, and a crack needs energy to open: under a nearly uniform
+// stress the first tie to soften unloads the others (localisation), as in a softening bar.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace detfrac::fracture {
+
+struct CohesiveTie {
+  std::vector<std::int32_t> particle;
+  std::vector<Eigen::Vector3d> force_N;  // R_i at insertion (internal-force convention: resists opening)
+  std::vector<Eigen::Vector3d> x0_m;     // positions at insertion
+  double norm_N = 0;                     // |R|
+  double q_critical_m = 0, q_max_m = 0;  // q_c and the largest opening so far
+  double area_m2 = 0;
+  std::int64_t link_begin = 0, link_end = 0;  // the disc's links in LinkBreaker::broken()
+  bool open = false;                          // D reached 1: the faces are free
+};
+
+class CohesiveZones {
+ public:
+  static constexpr double kUnloadFraction = 0.1;
+
+  explicit CohesiveZones(double energy_J_m2) : energy_J_m2_(energy_J_m2) {}
+  double energy_J_m2() const { return energy_J_m2_; }
+
+  // A tie for one crack disc. Forces of (nearly) zero norm make no tie.
+  void insert(CohesiveTie tie);
+  // Adds the tie forces at x into f (internal-force convention), updates the damage, and appends the link
+  // ranges of ties that opened fully in this call to `opened`.
+  void add_forces(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Vector3d>& f,
+                  std::vector<std::pair<std::int64_t, std::int64_t>>& opened);
+
+  std::size_t active() const { return active_.size(); }
+  std::size_t inserted() const { return ties_.size(); }
+  std::size_t opened() const { return opened_; }
+  // Energy dissipated by the softening so far: Σ |R| q_c (D − D²/2) (the elastic unloading branch stores
+  // and returns energy; it is not counted here).
+  double dissipated_J() const;
+  const std::vector<CohesiveTie>& ties() const { return ties_; }
+
+ private:
+  double energy_J_m2_;
+  std::vector<CohesiveTie> ties_;
+  std::vector<std::size_t> active_;  // ties not yet open
+  std::size_t opened_ = 0;
+};
+
+}  // namespace detfrac::fracture
