@@ -7,12 +7,19 @@
 //    carries zero N and ∇N in both directions (no coupling across the crack); the rebuild leaves the stored
 //    energy unchanged (F and r are continued across it); the run then stays finite;
 //  * with the threshold above the peak stress of a run, not one link breaks.
+//  * a notched tube under static pressure cracks first in the notch ligament, the crack runs axially past
+//    both notch ends slower than the Rayleigh wave, reproduction holds after breaking, and the energy
+//    balance (released energy and cohesive work counted) stays within 1 %; with a cohesive law the opened
+//    ties have dissipated G_c times their area.
 // DISABLED_ (issue 6, open): the intact pulled tube is expected to sever in one circumferential crack; today
-// the whole tube fragments once σ1 reaches the threshold, at 10, 2 and 0.25 m/s (docs/theory.md §6b).
+// the whole tube fragments once σ1 reaches the threshold, at 10, 2, 1 and 0.25 m/s, with or without the
+// cohesive law (docs/theory.md §6b).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -198,4 +205,130 @@ TEST(Fracture, OneDiscBreaksCrossingLinksAndKeepsReproduction) {
   std::printf("one disc: %d links broken (independent count %d), %d rebuilt particles, reproduction %.2e\n",
               n_broken, expected, checked, worst);
   RecordProperty("reproduction_after_breaking", std::to_string(worst));
+}
+
+namespace {
+
+// A 60 mm clamped Al tube with a 10 mm axial notch (0.6 mm of the 0.89 mm wall) at mid-length under a
+// static internal pressure ramped to 5 MPa over 50 µs (about two breathing periods, so the overshoot is
+// small). The intact wall's hoop stress p R̄/h = 114 MPa × (1 + overshoot) stays below the threshold
+// σ0 = 275 MPa; the notch's 0.29 mm ligament carries about three times as much and breaks first.
+std::vector<std::string> notched(const std::string& energy) {
+  return {"tube.length=\"60 mm\"",
+          "tube.ends=\"clamped\"",
+          "notch.z_center=\"30 mm\"",
+          "notch.length=\"10 mm\"",
+          "notch.depth=\"0.6 mm\"",
+          "notch.width=\"0.3 mm\"",
+          "particles.spacing=\"1.5 mm\"",
+          "load.source=\"static\"",
+          "load.pressure=\"5 MPa\"",
+          "load.ramp=\"50 us\"",
+          "fracture.enabled=true",
+          "fracture.threshold_factor=1",
+          "fracture.energy=\"" + energy + "\"",
+          "time.end=\"75 us\"",
+          R"(probe=[{name="hoop", z="10 mm", theta="180 deg", quantity="hoop_strain"}])"};
+}
+
+struct NotchedRun {
+  double hoop_peak_before_break = 0;
+  std::vector<fracture::Crack> cracks;
+  double first_break_s = 0, first_z_m = 0, first_theta_deg = 0;
+};
+
+NotchedRun run_notched(Sim& sim) {
+  NotchedRun out;
+  double first = -1;
+  sim.run([&](double t, const std::vector<double>& v) {
+    if (sim.breaker->separated_links() == 0)
+      out.hoop_peak_before_break = std::max(out.hoop_peak_before_break, v[0]);
+    if (first < 0 && sim.breaker->separated_links() > 0) first = t;
+  });
+  out.cracks = sim.breaker->cracks();
+  double t0 = std::numeric_limits<double>::infinity();
+  for (const auto& l : sim.breaker->broken())
+    if (l.separated_s < t0) {
+      t0 = l.separated_s;
+      out.first_z_m = l.midpoint_m.z();
+      out.first_theta_deg = std::atan2(l.midpoint_m.y(), l.midpoint_m.x()) * 180 / std::numbers::pi;
+    }
+  out.first_break_s = t0;
+  return out;
+}
+
+// The checks of issue 6 on a notched tube, whatever the fracture energy.
+void expect_notch_cracks(const Sim& sim, const NotchedRun& r) {
+  const double E = 69e9, nu = 0.33, rho = 2719, h = 0.89e-3, Rm = 0.01975 + 0.5 * h, p = 5e6;
+  // The premise: the intact wall stays below the threshold (hoop strain far from the notch).
+  EXPECT_LT(r.hoop_peak_before_break * E, 275e6) << "the intact wall must not reach the threshold";
+  EXPECT_GT(r.hoop_peak_before_break * E, 0.8 * p * Rm / h) << "the pressure must load the wall";
+  ASSERT_FALSE(r.cracks.empty()) << "the notch did not break";
+  // The first separated link lies in the notch's ligament: within one support (2.5 × 1.5 mm) of the slot
+  // (z = 25..35 mm, θ = 0).
+  const double support = 2.5 * 1.5e-3;
+  EXPECT_GT(r.first_z_m, 0.025 - support) << "first break at z = " << r.first_z_m;
+  EXPECT_LT(r.first_z_m, 0.035 + support) << "first break at z = " << r.first_z_m;
+  EXPECT_LT(std::abs(r.first_theta_deg) * std::numbers::pi / 180 * Rm, support);
+  const auto biggest =
+      *std::max_element(r.cracks.begin(), r.cracks.end(), [](auto& a, auto& b) { return a.links < b.links; });
+  // Axial cracks from both ends, beyond the notch by more than two spacings, narrow in θ.
+  EXPECT_LT(biggest.z_min_m, 0.025 - 2 * 1.5e-3);
+  EXPECT_GT(biggest.z_max_m, 0.035 + 2 * 1.5e-3);
+  const double arc_m = biggest.theta_extent_deg * std::numbers::pi / 180 * Rm;
+  EXPECT_GT(biggest.z_max_m - biggest.z_min_m, 2 * arc_m) << "an axial crack: long in z, narrow in θ";
+  // Crack speed below the Rayleigh speed (Viktorov: c_R = c_s (0.862 + 1.14ν)/(1 + ν)).
+  const double cR = std::sqrt(E / (2 * (1 + nu) * rho)) * (0.862 + 1.14 * nu) / (1 + nu);
+  EXPECT_GT(biggest.tip_speed_max_m_s, 0.0);
+  EXPECT_LT(biggest.tip_speed_max_m_s, cR);
+  const auto rep = check_reproduction(sim);
+  expect_reproduction(rep, 50);
+  EXPECT_LT(sim.solid->energies().balance_error(), 0.01) << "energy balance with breaking";
+  std::printf(
+      "notched tube: first break %.2f us at z = %.2f mm, theta = %.1f deg; biggest crack %lld links, z "
+      "%.2f..%.2f mm, theta extent %.1f deg, tip speed max %.0f m/s (c_R %.0f); hoop peak before %.3g "
+      "MPa; energy balance %.2e (released %.3g J, cohesive work %.3g J); reproduction %.2e over %d\n",
+      1e6 * r.first_break_s, 1e3 * r.first_z_m, r.first_theta_deg, static_cast<long long>(biggest.links),
+      1e3 * biggest.z_min_m, 1e3 * biggest.z_max_m, biggest.theta_extent_deg, biggest.tip_speed_max_m_s, cR,
+      1e-6 * r.hoop_peak_before_break * E, sim.solid->energies().balance_error(),
+      sim.solid->energies().fracture_J, sim.solid->energies().cohesive_J, rep.worst, rep.checked);
+}
+
+}  // namespace
+
+TEST(Fracture, NotchedTubeUnderPressureCracksFromTheNotchEnds) {
+  Sim sim(notched("0 J/m^2"));
+  const auto r = run_notched(sim);
+  expect_notch_cracks(sim, r);
+  EXPECT_EQ(sim.fracture.cohesive, nullptr);
+}
+
+TEST(Fracture, CohesiveNotchedTubeDissipatesTheFractureEnergy) {
+  // A small G_c (δ_c = 2 G_c/σ_c ≈ 15 µm) so that ties open within the run; the Chao cases use 10–30 kJ/m².
+  const double Gc = 2e3;
+  Sim sim(notched("2 kJ/m^2"));
+  const auto r = run_notched(sim);
+  expect_notch_cracks(sim, r);
+  ASSERT_NE(sim.fracture.cohesive, nullptr);
+  const auto& coh = *sim.fracture.cohesive;
+  ASSERT_GT(coh.opened(), 0u);
+  // Every link separated through a tie that opened fully: its disc dissipated G_c A_disc.
+  double opened_area = 0;
+  for (const auto& t : coh.ties())
+    if (t.open && t.q_critical_m > 0) opened_area += t.area_m2;
+  // The crack surface an axial through-crack of the measured length leaves (one face: length × wall);
+  // discs tile it only approximately (zig-zag, cracks in two columns), hence the band.
+  const auto biggest =
+      *std::max_element(r.cracks.begin(), r.cracks.end(), [](auto& a, auto& b) { return a.links < b.links; });
+  const double crack_area = (biggest.z_max_m - biggest.z_min_m - 0.010) * 0.89e-3;
+  EXPECT_GT(opened_area, 0.5 * crack_area);
+  EXPECT_LT(opened_area, 3.0 * crack_area);
+  // The work done on the ties covers the energy dissipated by the opened ones (the rest holds in ties
+  // still softening or unloaded).
+  EXPECT_GE(sim.solid->energies().cohesive_J, 0.99 * Gc * opened_area);
+  std::printf(
+      "cohesive: %zu ties, %zu open, opened area %.3g mm^2 (axial crack %.3g mm^2), dissipated %.3g J, "
+      "work %.3g J, G_c A_open %.3g J\n",
+      coh.inserted(), coh.opened(), 1e6 * opened_area, 1e6 * crack_area, coh.dissipated_J(),
+      sim.solid->energies().cohesive_J, Gc * opened_area);
 }

@@ -52,11 +52,23 @@ void require_supported(const Case& c) {
   auto missing = [](const std::string& key, const std::string& what, int issue) {
     throw InputError(fmt::format("{}: {} is not in this build yet (issue {})", key, what, issue));
   };
-  if (c.fracture.enabled) missing("fracture.enabled", "fracture", 6);
   if (c.load.source == LoadSource::table && c.load.file.empty())
     throw InputError("load.file: load.source = \"table\" needs a CSV file (load.file = \"p_zt.csv\")");
   if (c.load.source == LoadSource::cj_tz && c.load.cj_pressure_Pa <= c.load.initial_pressure_Pa)
     throw InputError("load.cj_pressure: must exceed load.initial_pressure");
+}
+
+FractureModel attach_fracture(const Case& c, Setup& s, solid::Solid& sol) {
+  FractureModel m;
+  if (!c.fracture.enabled) return m;
+  m.breaker = std::make_unique<fracture::LinkBreaker>(s.tube.position_m, s.cyl, s.tube.volume_m3, s.support,
+                                                      s.neighbours, s.shapes, c.meshfree.basis);
+  if (c.fracture.energy_J_m2 > 0)
+    m.cohesive = std::make_unique<fracture::CohesiveZones>(c.fracture.energy_J_m2);
+  sol.attach_fracture(m.breaker.get(), m.cohesive.get(), c.fracture.criterion,
+                      c.fracture.threshold_factor * c.material.yield_stress_Pa,
+                      c.fracture.critical_plastic_strain);
+  return m;
 }
 
 Setup build_setup(const Case& c, PhaseTimers& timers) {
@@ -156,7 +168,7 @@ namespace {
 
 // Point fields of one snapshot, in the order the deck lists them.
 struct Snapshot {
-  std::vector<double> points, displacement, velocity, stress, effective, volume, layer, zeros, temperature,
+  std::vector<double> points, displacement, velocity, stress, effective, volume, layer, damage, temperature,
       plastic;
 };
 
@@ -171,7 +183,9 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
   sn.effective.resize(n);
   sn.volume = s.tube.volume_m3;
   sn.layer.resize(n);
-  sn.zeros.assign(n, 0.0);
+  sn.damage.assign(n, 0.0);
+  if (const auto* br = sol.fracture())
+    for (std::size_t i = 0; i < n; ++i) sn.damage[i] = br->damage(i);
   sn.temperature.resize(n);
   sn.plastic.resize(n);
   const auto& x = sol.position();
@@ -206,7 +220,7 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
     else if (f == "layer")
       fields.push_back({f, 1, sn.layer});
     else if (f == "damage")
-      fields.push_back({f, 1, sn.zeros});  // no fracture in this build: nothing is broken
+      fields.push_back({f, 1, sn.damage});  // broken / initial links (0 without fracture)
     else if (f == "temperature")
       fields.push_back({f, 1, sn.temperature});
     else if (f == "plastic_strain")
@@ -214,6 +228,62 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
   }
   io::write_vtu(dir / name, sn.points, fields, sol.time_s());
   pvd.add(sol.time_s(), name);
+}
+
+// One row per separated link: reference midpoint (z, θ in [0, 360), r) and the time its faces came apart.
+void write_crack_map(const fracture::LinkBreaker& br, const fs::path& path) {
+  io::CsvTable t({"z_m", "theta_deg", "r_m", "time_s"});
+  for (const auto& l : br.broken()) {
+    if (!std::isfinite(l.separated_s)) continue;
+    const auto& m = l.midpoint_m;
+    double th = std::atan2(m.y(), m.x()) * 180 / std::numbers::pi;
+    if (th < 0) th += 360;
+    t.add_row({m.z(), th, std::hypot(m.x(), m.y()), l.separated_s});
+  }
+  t.write(path);
+}
+
+void add_fracture_summary(const FractureModel& f, const solid::Solid& sol, const Setup& s,
+                          nlohmann::ordered_json& fj) {
+  const auto& br = *f.breaker;
+  double first = std::numeric_limits<double>::infinity();
+  for (const auto& l : br.broken()) first = std::min(first, l.separated_s);
+  fj["broken_links"] = br.separated_links();
+  fj["cut_links"] = br.broken_links();
+  fj["severed"] = br.severed(s.tube.upstream_end, s.tube.downstream_end);
+  fj["first_break_time_s"] = std::isfinite(first) ? nlohmann::ordered_json(first) : nlohmann::ordered_json();
+  fj["rayleigh_speed_m_s"] = sol.rayleigh_speed_m_s();
+  fj["free_particles"] = br.free_particles();
+  fj["rebuilt_rows"] = br.rebuilt_rows_total();
+  fj["released_stored_energy_J"] = sol.energies().fracture_J;
+  if (f.cohesive) {
+    auto& cj = fj["cohesive"];
+    cj["energy_J_m2"] = f.cohesive->energy_J_m2();
+    cj["ties"] = f.cohesive->inserted();
+    cj["open_ties"] = f.cohesive->opened();
+    cj["dissipated_J"] = f.cohesive->dissipated_J();
+    cj["work_J"] = sol.energies().cohesive_J;
+  }
+  auto& cl = fj["cracks"];
+  cl = nlohmann::ordered_json::array();
+  for (const auto& c : br.cracks()) {
+    nlohmann::ordered_json o;
+    o["links"] = c.links;
+    o["z_min_m"] = c.z_min_m;
+    o["z_max_m"] = c.z_max_m;
+    o["theta_min_deg"] = c.theta_min_deg;
+    o["theta_max_deg"] = c.theta_max_deg;
+    o["theta_extent_deg"] = c.theta_extent_deg;
+    o["first_time_s"] = c.first_time_s;
+    o["last_time_s"] = c.last_time_s;
+    o["tip_low_m"] = {c.tip_low_m.x(), c.tip_low_m.y(), c.tip_low_m.z()};
+    o["tip_high_m"] = {c.tip_high_m.x(), c.tip_high_m.y(), c.tip_high_m.z()};
+    o["tip_speed_max_m_s"] = c.tip_speed_max_m_s;
+    auto& h = o["tip_history"];
+    h = nlohmann::ordered_json::array();
+    for (const auto& row : c.tip_history) h.push_back({row[0], row[1], row[2]});
+    cl.push_back(std::move(o));
+  }
 }
 
 }  // namespace
@@ -263,6 +333,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
                s.neighbours.links(), s.shapes.linear_fallbacks);
   const auto load = load::make_wall_pressure(c, gas_run ? &gas_run->table : nullptr);
   solid::Solid sol(c, s.tube, s.neighbours, s.shapes, *load);
+  const FractureModel fracture = attach_fracture(c, s, sol);
   const solid::ProbeSet probes(c, s.tube.position_m, s.cyl, s.tube.volume_m3, s.support);
   double dt_crit = 0;
   {
@@ -284,7 +355,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
 
   io::PvdSeries pvd(opt.out_dir / "particles.pvd");
   io::CsvTable history({"time_s", "kinetic_J", "strain_energy_J", "internal_work_J", "external_work_J",
-                        "damping_work_J", "energy_error"});
+                        "damping_work_J", "fracture_J", "cohesive_J", "broken_links", "energy_error"});
   std::vector<std::string> cols{"time_s"};
   for (const auto& name : probes.names()) cols.push_back(name);
   io::CsvTable probe_table(cols);
@@ -292,16 +363,25 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   probe_table.reserve(static_cast<std::size_t>(total_steps) + 2);
   std::vector<double> peak(probes.size(), -std::numeric_limits<double>::infinity());
   std::vector<double> peak_time(probes.size(), 0.0);
-  double imbalance_max_J = 0;                  // energy_error_max = this / the largest energy of the run
-  std::vector<double> hist_row(7), row, vals;  // reused every step
+  double imbalance_max_J = 0;                   // energy_error_max = this / the largest energy of the run
+  std::vector<double> hist_row(10), row, vals;  // reused every step
   auto record = [&]() {
     auto t = timers.scope("output");
     const auto& e = sol.energies();
     // The balance is meaningless while nothing has moved; count it once the work is non-trivial.
     const double err = e.scale_J > 0 ? e.balance_error() : 0.0;
     imbalance_max_J = std::max(imbalance_max_J, std::abs(e.imbalance_J()));
-    hist_row = {sol.time_s(),     e.kinetic_J, e.strain_energy_J, e.internal_work_J, e.external_work_J,
-                e.damping_work_J, err};
+    const double broken = fracture.breaker ? static_cast<double>(fracture.breaker->separated_links()) : 0.0;
+    hist_row = {sol.time_s(),
+                e.kinetic_J,
+                e.strain_energy_J,
+                e.internal_work_J,
+                e.external_work_J,
+                e.damping_work_J,
+                e.fracture_J,
+                e.cohesive_J,
+                broken,
+                err};
     history.add_row(hist_row);
     probes.values(sol, *load, vals);
     row.assign(1, sol.time_s());
@@ -325,10 +405,12 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   Progress progress(c.meta.name, c.time.end_s);
   std::string failure;
   try {
-    while (sol.steps() < total_steps) {
+    // By time, not by step count: fracture may shorten the step (LinkBreaker::gradient_growth).
+    const double t_stop = c.time.end_s - 1e-3 * dt;
+    while (sol.time_s() < t_stop) {
       sol.step(timers);
       record();
-      if (sol.time_s() >= next_output - 1e-3 * dt || sol.steps() == total_steps) {
+      if (sol.time_s() >= next_output - 1e-3 * sol.time_step_s() || sol.time_s() >= t_stop) {
         snapshot();
         next_output += c.output.interval_s;
       }
@@ -342,6 +424,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   progress.finish();
   history.write(opt.out_dir / "history.csv");
   probe_table.write(opt.out_dir / "probes.csv");
+  if (fracture.breaker) write_crack_map(*fracture.breaker, opt.out_dir / "crack_map.csv");
 
   const double energy_error_max = sol.energies().scale_J > 0 ? imbalance_max_J / sol.energies().scale_J : 0.0;
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -396,6 +479,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     }
   }
   if (gas_run) gas::add_gas_summary(*gas_run, j);
+  if (fracture.breaker) add_fracture_summary(fracture, sol, s, j["fracture"]);
   auto& tj = j["timers_s"];
   for (const auto& name : timers.names()) tj[name] = timers.seconds(name);
   io::write_text_file(opt.out_dir / "summary.json", j.dump(2) + "\n");

@@ -1,16 +1,20 @@
 // pipeline.hpp — builds the stages a Case asks for and runs them in order (DESIGN.md "Data flow"):
-// geometry -> neighbours -> (solid, fracture: later issues) -> report. Writes nothing before the deck
-// has validated; every file goes through io::AtomicFile.
+// geometry -> neighbours -> solid (+ fracture) -> report; with load.source = "gas" the gas stage first.
+// Writes nothing before the deck has validated; every file goes through io::AtomicFile.
 #pragma once
 #include <filesystem>
 #include <iosfwd>
+#include <memory>
 #include <string>
 
 #include "detfrac/core/case.hpp"
 #include "detfrac/core/timer.hpp"
+#include "detfrac/fracture/cohesive.hpp"
+#include "detfrac/fracture/links.hpp"
 #include "detfrac/geometry/tube.hpp"
 #include "detfrac/meshfree/mls.hpp"
 #include "detfrac/meshfree/neighbours.hpp"
+#include "detfrac/solid/solid.hpp"
 
 namespace detfrac::run {
 
@@ -22,6 +26,14 @@ struct Setup {
   meshfree::NeighbourList neighbours;
   meshfree::ShapeTable shapes;
 };
+
+// The fracture model of a run with fracture.enabled: the link breaker, and the cohesive ties when
+// fracture.energy > 0. attach_fracture builds it and attaches it to the solid (empty when disabled).
+struct FractureModel {
+  std::unique_ptr<fracture::LinkBreaker> breaker;
+  std::unique_ptr<fracture::CohesiveZones> cohesive;
+};
+FractureModel attach_fracture(const Case& c, Setup& s, solid::Solid& sol);
 
 // Throws InputError when the case asks for a capability this build does not have yet.
 void require_supported(const Case& c);

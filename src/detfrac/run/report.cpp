@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
+#include <string>
 
 namespace detfrac::run {
 
@@ -12,6 +13,11 @@ namespace {
 
 bool run_script(const char* script_name, const std::filesystem::path& out_dir, const char* log_name) {
   namespace fs = std::filesystem;
+  // Parameter studies run many cases and draw only the ones they keep (detfrac report OUT, or report.py).
+  if (const char* off = std::getenv("DETFRAC_NO_PICTURES"); off && *off && std::string(off) != "0") {
+    spdlog::info("pictures skipped (DETFRAC_NO_PICTURES is set)");
+    return false;
+  }
   const fs::path python = "/usr/bin/python3";
   const fs::path script = fs::path(DETFRAC_SOURCE_DIR) / "scripts/plots" / script_name;
   if (!fs::exists(python) || !fs::exists(script)) {
