@@ -5,7 +5,13 @@ Writes into OUT_DIR:
   lattice_notch.png   the particles around the notch, unrolled and in the cross-section, by layer;
   probes.png          every probe against time (strains, displacements, pressure on separate axes);
   energy.png          kinetic, stored and external work, and the energy balance error;
-  unrolled_stress.png effective stress on the outer layer, unrolled (z against arc length), at four times."""
+  unrolled_stress.png effective stress on the outer layer, unrolled (z against arc length), at four times;
+and, through fracture.py (see there), when their inputs exist:
+  crack_map.png       broken links unrolled (angle from the notch against z), coloured by breaking time;
+  crack_growth.png    axial and circumferential extent of each crack against time, with the Rayleigh slope;
+  tube_3d.png         the deformed tube around the notch coloured by effective stress, at four times
+                      (ParaView's pvbatch when it can render, matplotlib otherwise).
+A picture that fails is reported on stderr and skipped; the others are still made."""
 import json
 import math
 import sys
@@ -196,10 +202,22 @@ def unrolled_stress_picture(out):
 
 def main():
     out = Path(sys.argv[1])
-    made = [lattice_picture(out), probes_picture(out), energy_picture(out), unrolled_stress_picture(out)]
-    made = [m for m in made if m is not None]
+    made = []
+    for picture in (lattice_picture, probes_picture, energy_picture, unrolled_stress_picture):
+        try:
+            made.append(picture(out))
+        except Exception as e:  # noqa: BLE001 — one broken picture must not cost the others
+            print(f"warning: {picture.__name__} failed: {type(e).__name__}: {e}", file=sys.stderr)
+    if (out / "crack_map.csv").exists() or (out / "particles.pvd").exists():
+        try:
+            import fracture
+
+            made += fracture.make_all(out)  # crack_map.png, crack_growth.png, tube_3d.png; never raises
+        except Exception as e:  # noqa: BLE001
+            print(f"warning: fracture pictures failed: {type(e).__name__}: {e}", file=sys.stderr)
     for m in made:
-        print(f"picture: {m}")
+        if m is not None:
+            print(f"picture: {m}")
 
 
 if __name__ == "__main__":
