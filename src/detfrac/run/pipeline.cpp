@@ -49,9 +49,6 @@ const std::string& probe_quantity_name(ProbeQuantity q) {
 }  // namespace
 
 void require_supported(const Case& c) {
-  auto missing = [](const std::string& key, const std::string& what, int issue) {
-    throw InputError(fmt::format("{}: {} is not in this build yet (issue {})", key, what, issue));
-  };
   if (c.load.source == LoadSource::table && c.load.file.empty())
     throw InputError("load.file: load.source = \"table\" needs a CSV file (load.file = \"p_zt.csv\")");
   if (c.load.source == LoadSource::cj_tz && c.load.cj_pressure_Pa <= c.load.initial_pressure_Pa)
@@ -103,6 +100,8 @@ Setup build_setup(const Case& c, PhaseTimers& timers) {
 }
 
 void print_derived(const Case& c, const Setup& s, std::ostream& os) {
+  // The probes are placed now so that `check` rejects a probe in the notch slot as `run` does.
+  const solid::ProbeSet probes(c, s.tube.position_m, s.cyl, s.tube.volume_m3, s.support);
   const auto& t = s.tube;
   const auto& lat = t.lattice;
   double vsum = 0, asum = 0;

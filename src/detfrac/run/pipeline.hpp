@@ -35,7 +35,8 @@ struct FractureModel {
 };
 FractureModel attach_fracture(const Case& c, Setup& s, solid::Solid& sol);
 
-// Throws InputError when the case asks for a capability this build does not have yet.
+// Throws InputError for combinations the schema cannot check key by key (a table load without a file, a CJ
+// pressure below the initial pressure).
 void require_supported(const Case& c);
 
 Setup build_setup(const Case& c, PhaseTimers& timers);
