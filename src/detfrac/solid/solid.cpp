@@ -16,6 +16,13 @@
 
 namespace detfrac::solid {
 
+namespace {
+// Fixed-size Eigen arrays map to packets: two SSE2 registers per Array4d in the generic build, one AVX
+// register with -march=native.
+using A4 = Eigen::Array4d;
+const A4 kStressColumns(0, 1, 1, 1);  // of a StressBlock row: P_J is subtracted, c r_J is not
+}  // namespace
+
 double Energies::balance_error() const {
   return std::abs(imbalance_J()) / std::max(scale_J, 1e-300);
 }
@@ -36,7 +43,8 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   F_.assign(n, Eigen::Matrix3d::Identity());
   P_.assign(n, Eigen::Matrix3d::Zero());
   cR_.assign(n, Eigen::Vector3d::Zero());
-  u_.assign(n, Eigen::Vector3d::Zero());
+  u_.assign(n, Eigen::Vector4d::Zero());
+  M_.assign(n, StressBlock::Zero());
   volume_ = tube.volume_m3;
   refresh_hot_tables();
   mass_.resize(n);
@@ -155,19 +163,24 @@ void Solid::apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const {
 }
 
 void Solid::row_kinematics(std::size_t i, Eigen::Matrix3d& F, Eigen::Vector3d& r) const {
-  const auto& off = nbrs_.offset;
-  const auto& idx = nbrs_.index;
-  const Eigen::Vector3d ui = u_[i];
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();  // ∇_X u
-  r.setZero();                                  // u_I − Σ N_J u_J = −Σ N_J (u_J − u_I)
-  for (auto k = off[i]; k < off[i + 1]; ++k) {
-    const auto uk = static_cast<std::size_t>(k);
-    const Eigen::Vector4d a = kin_[uk].cast<double>();
-    const Eigen::Vector3d du = u_[static_cast<std::size_t>(idx[uk])] - ui;
-    H.noalias() += du * a.tail<3>().transpose();
-    r.noalias() -= a[0] * du;
+  // Row I of G = Σ_J (u_J − u_I) ⊗ (N_J, ∇N_J)(X_I), one 4-wide vector per displacement component, so
+  // that each link is a few packed operations: G_r += (u_J − u_I)_r (N, ∇N). Local restrict pointers
+  // keep the accumulators in registers (through the references the compiler had to assume aliasing).
+  const auto b = static_cast<std::size_t>(nbrs_.offset[i]), e = static_cast<std::size_t>(nbrs_.offset[i + 1]);
+  const std::int32_t* __restrict idx = nbrs_.index.data();
+  const Eigen::Vector4f* __restrict kin = kin_.data();
+  const Eigen::Vector4d* __restrict u = u_.data();
+  const A4 ui = u[i].array();
+  A4 gx = A4::Zero(), gy = A4::Zero(), gz = A4::Zero();
+  for (std::size_t k = b; k < e; ++k) {
+    const A4 a = kin[k].cast<double>().array();
+    const A4 du = u[static_cast<std::size_t>(idx[k])].array() - ui;
+    gx += du[0] * a;
+    gy += du[1] * a;
+    gz += du[2] * a;
   }
-  F = Eigen::Matrix3d::Identity() + H;
+  r << -gx[0], -gy[0], -gz[0];  // u_I − Σ N_J u_J = −Σ N_J (u_J − u_I)
+  F << 1 + gx[1], gx[2], gx[3], gy[1], 1 + gy[2], gy[3], gz[1], gz[2], 1 + gz[3];
 }
 
 void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
@@ -184,7 +197,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) u_[i] = x[i] - X_[i];
+      for (std::size_t i = 0; i < n; ++i) u_[i] << x[i] - X_[i], 0.0;
 #pragma omp for schedule(static) reduction(+ : energy)
       for (std::size_t i = 0; i < n; ++i) {
         Eigen::Matrix3d F;
@@ -222,6 +235,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
         }
         P_[i] = P;
         cR_[i] = stab_c_ * r;
+        M_[i] << -cR_[i], P;
         if (screen_Pa_ >= 0 && screen_[i] != 2) {
           // Gershgorin: σ1 ≤ max_r (σ_rr + Σ_c≠r |σ_rc|), ~40 flops instead of an eigen-solve.
           const Eigen::Matrix3d sig = P * F.transpose() / F.determinant();
@@ -249,16 +263,25 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
       // of the sum (see solid.hpp) so that float weights round only the stress differences.
 #pragma omp parallel for schedule(static)
     for (std::size_t j = 0; j < n; ++j) {
-      const Eigen::Matrix3d Pj = P_[j];
-      Eigen::Vector3d f = Pj * b_[j] + volume_[j] * cR_[j];
-      for (auto k = off[j]; k < off[j + 1]; ++k) {
-        const auto uk = static_cast<std::size_t>(k);
-        const auto I = static_cast<std::size_t>(idx[uk]);
-        const Eigen::Vector4d w = frc_[uk].cast<double>();
-        f.noalias() += (P_[I] - Pj) * w.tail<3>();
-        f.noalias() -= w[0] * cR_[I];
+      // Row r of the 3×4 block M_I = (−c r_I | P_I) against w = (V_I N_J, V_I ∇N_J)(X_I): one packed
+      // multiply–add per row and link, P_J subtracted from the stress columns only.
+      const auto b = static_cast<std::size_t>(off[j]), e = static_cast<std::size_t>(off[j + 1]);
+      const std::int32_t* __restrict ix = idx.data();
+      const Eigen::Vector4f* __restrict frc = frc_.data();
+      const StressBlock* __restrict M = M_.data();
+      const A4 p0 = M[j].row(0).transpose().array() * kStressColumns, p1 = M[j].row(1).transpose().array() * kStressColumns,
+               p2 = M[j].row(2).transpose().array() * kStressColumns;
+      A4 a0 = A4::Zero(), a1 = A4::Zero(), a2 = A4::Zero();
+      for (std::size_t k = b; k < e; ++k) {
+        const A4 w = frc[k].cast<double>().array();
+        const StressBlock& m = M[static_cast<std::size_t>(ix[k])];
+        a0 += (m.row(0).transpose().array() - p0) * w;
+        a1 += (m.row(1).transpose().array() - p1) * w;
+        a2 += (m.row(2).transpose().array() - p2) * w;
       }
-      f_int[j] = f;
+      const Eigen::Vector3d sum((a0[0] + a0[1]) + (a0[2] + a0[3]), (a1[0] + a1[1]) + (a1[2] + a1[3]),
+                                (a2[0] + a2[1]) + (a2[2] + a2[3]));
+      f_int[j] = P_[j] * b_[j] + volume_[j] * cR_[j] + sum;
     }
   }
   {

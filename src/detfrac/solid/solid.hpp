@@ -141,7 +141,11 @@ class Solid {
   // Σ X⊗∇N = I) therefore hold to double precision whatever the float rounding.
   std::vector<Eigen::Vector4f> kin_;  // row I: (N_J(X_I), ∇N_J(X_I))
   std::vector<Eigen::Vector4f> frc_;  // row J: (V_I N_J(X_I), V_I ∇N_J(X_I))
-  std::vector<Eigen::Vector3d> u_, b_;
+  std::vector<Eigen::Vector3d> b_;
+  std::vector<Eigen::Vector4d> u_;  // x − X, padded to four doubles for packed loads
+  // Row-major (−c r_I | P_I), written with P_ and cR_: the gather loads one contiguous block per link.
+  using StressBlock = Eigen::Matrix<double, 3, 4, Eigen::RowMajor>;
+  std::vector<StressBlock> M_;
   double strain_energy_ = 0;  // of the last compute_forces
   fracture::LinkBreaker* breaker_ = nullptr;
   FractureCriterion criterion_ = FractureCriterion::max_principal;
