@@ -172,6 +172,7 @@ void Solid::row_kinematics(std::size_t i, Eigen::Matrix3d& F, Eigen::Vector3d& r
   const Eigen::Vector4d* __restrict u = u_.data();
   const A4 ui = u[i].array();
   A4 gx = A4::Zero(), gy = A4::Zero(), gz = A4::Zero();
+#pragma GCC unroll 2
   for (std::size_t k = b; k < e; ++k) {
     const A4 a = kin[k].cast<double>().array();
     const A4 du = u[static_cast<std::size_t>(idx[k])].array() - ui;
@@ -272,6 +273,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
       const A4 p0 = M[j].row(0).transpose().array() * kStressColumns, p1 = M[j].row(1).transpose().array() * kStressColumns,
                p2 = M[j].row(2).transpose().array() * kStressColumns;
       A4 a0 = A4::Zero(), a1 = A4::Zero(), a2 = A4::Zero();
+#pragma GCC unroll 2
       for (std::size_t k = b; k < e; ++k) {
         const A4 w = frc[k].cast<double>().array();
         const StressBlock& m = M[static_cast<std::size_t>(ix[k])];
