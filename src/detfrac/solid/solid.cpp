@@ -17,8 +17,8 @@
 namespace detfrac::solid {
 
 namespace {
-// Fixed-size Eigen arrays map to packets: two SSE2 registers per Array4d in the generic build, one AVX
-// register with -march=native.
+// The link loops work on 4-vectors of doubles: a fixed-size Eigen array is two SSE2 registers in the
+// generic build and one AVX register with -march=native, and the compiler keeps it in registers.
 using A4 = Eigen::Array4d;
 const A4 kStressColumns(0, 1, 1, 1);  // of a StressBlock row: P_J is subtracted, c r_J is not
 }  // namespace
@@ -270,7 +270,8 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
       const std::int32_t* __restrict ix = idx.data();
       const Eigen::Vector4f* __restrict frc = frc_.data();
       const StressBlock* __restrict M = M_.data();
-      const A4 p0 = M[j].row(0).transpose().array() * kStressColumns, p1 = M[j].row(1).transpose().array() * kStressColumns,
+      const A4 p0 = M[j].row(0).transpose().array() * kStressColumns,
+               p1 = M[j].row(1).transpose().array() * kStressColumns,
                p2 = M[j].row(2).transpose().array() * kStressColumns;
       A4 a0 = A4::Zero(), a1 = A4::Zero(), a2 = A4::Zero();
 #pragma GCC unroll 2

@@ -139,11 +139,15 @@ class Solid {
   //   f_J = Σ_I (P_I − P_J) V_I∇N_J(X_I) + P_J b_J − Σ_I V_I N_J(X_I) c r_I + V_J c r_J,
   // with b_J = Σ_I V_I ∇N_J(X_I) summed once in double. Exact identities of the double table (Σ∇N = 0,
   // Σ X⊗∇N = I) therefore hold to double precision whatever the float rounding.
+  // Each link is one 4-vector of the table against 4-vectors of the particle data, so both loops run as
+  // packed double arithmetic (the products and sums stay in double: summing the kinematics in float was
+  // tried and raised the patch-test F error from 5.2e-10 to 5.5e-9, past its 1e-9 bound).
   std::vector<Eigen::Vector4f> kin_;  // row I: (N_J(X_I), ∇N_J(X_I))
   std::vector<Eigen::Vector4f> frc_;  // row J: (V_I N_J(X_I), V_I ∇N_J(X_I))
   std::vector<Eigen::Vector3d> b_;
-  std::vector<Eigen::Vector4d> u_;  // x − X, padded to four doubles for packed loads
-  // Row-major (−c r_I | P_I), written with P_ and cR_: the gather loads one contiguous block per link.
+  std::vector<Eigen::Vector4d> u_;  // (x − X, 0): one padded 4-vector per particle
+  // (−c r_I | P_I) row by row, written with P_ and cR_, so that the gather reads one contiguous block per
+  // link and forms row r of f as the dot product of (−c r_r, P_r − P_J,r) with frc_.
   using StressBlock = Eigen::Matrix<double, 3, 4, Eigen::RowMajor>;
   std::vector<StressBlock> M_;
   double strain_energy_ = 0;  // of the last compute_forces
