@@ -241,11 +241,18 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
         cR_[i] = stab_c_ * r;
         M_[i] << -cR_[i], P;
         if (screen_Pa_ >= 0 && screen_[i] != 2) {
-          // Gershgorin: σ1 ≤ max_r (σ_rr + Σ_c≠r |σ_rc|), ~40 flops instead of an eigen-solve.
-          const Eigen::Matrix3d sig = P * F.transpose() / F.determinant();
-          const Eigen::Vector3d bound =
-              sig.diagonal() + sig.cwiseAbs().rowwise().sum() - sig.diagonal().cwiseAbs();
-          screen_[i] = bound.maxCoeff() >= screen_Pa_ && !breaker_->cracked(i);
+          // Gershgorin on the Kirchhoff stress τ = P Fᵀ = J σ (symmetric: six dot products): τ1 ≤
+          // max_r (τ_rr + Σ_c≠r |τ_rc|), compared with J σ_threshold; ~35 flops instead of an eigen-solve.
+          if (breaker_->cracked(i)) {
+            screen_[i] = 0;
+          } else {
+            const double t00 = P.row(0).dot(F.row(0)), t11 = P.row(1).dot(F.row(1)),
+                         t22 = P.row(2).dot(F.row(2));
+            const double t01 = std::abs(P.row(0).dot(F.row(1))), t02 = std::abs(P.row(0).dot(F.row(2))),
+                         t12 = std::abs(P.row(1).dot(F.row(2)));
+            const double bound = std::max({t00 + t01 + t02, t11 + t01 + t12, t22 + t02 + t12});
+            screen_[i] = bound >= screen_Pa_ * F.determinant();
+          }
         }
         energy += volume_[i] * (psi + 0.5 * stab_c_ * r.squaredNorm());
       }
