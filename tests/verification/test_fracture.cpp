@@ -284,15 +284,18 @@ void expect_notch_cracks(const Sim& sim, const NotchedRun& r) {
   const double cR = std::sqrt(E / (2 * (1 + nu) * rho)) * (0.862 + 1.14 * nu) / (1 + nu);
   EXPECT_GT(biggest.tip_speed_max_m_s, 0.0);
   EXPECT_LT(biggest.tip_speed_max_m_s, cR);
+  EXPECT_LT(std::max(biggest.tip_speed_mean_low_m_s, biggest.tip_speed_mean_high_m_s), cR);
   const auto rep = check_reproduction(sim);
   expect_reproduction(rep, 50);
   EXPECT_LT(sim.solid->energies().balance_error(), 0.01) << "energy balance with breaking";
   std::printf(
       "notched tube: first break %.2f us at z = %.2f mm, theta = %.1f deg; biggest crack %lld links, z "
-      "%.2f..%.2f mm, theta extent %.1f deg, tip speed max %.0f m/s (c_R %.0f); hoop peak before %.3g "
+      "%.2f..%.2f mm, theta extent %.1f deg, tip speed max %.0f m/s, means %.0f / %.0f m/s (c_R %.0f); hoop "
+      "peak before %.3g "
       "MPa; energy balance %.2e (released %.3g J, cohesive work %.3g J); reproduction %.2e over %d\n",
       1e6 * r.first_break_s, 1e3 * r.first_z_m, r.first_theta_deg, static_cast<long long>(biggest.links),
-      1e3 * biggest.z_min_m, 1e3 * biggest.z_max_m, biggest.theta_extent_deg, biggest.tip_speed_max_m_s, cR,
+      1e3 * biggest.z_min_m, 1e3 * biggest.z_max_m, biggest.theta_extent_deg, biggest.tip_speed_max_m_s,
+      biggest.tip_speed_mean_low_m_s, biggest.tip_speed_mean_high_m_s, cR,
       1e-6 * r.hoop_peak_before_break * E, sim.solid->energies().balance_error(),
       sim.solid->energies().fracture_J, sim.solid->energies().cohesive_J, rep.worst, rep.checked);
 }

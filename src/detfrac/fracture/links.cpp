@@ -264,6 +264,20 @@ std::vector<Crack> LinkBreaker::cracks() const {
       else
         c.tip_history.push_back(last);
     }
+    auto mean_speed = [&](int col) {
+      const auto& h = c.tip_history;
+      const double total = std::abs(h.back()[col] - h.front()[col]);
+      if (total < 1e-3) return 0.0;
+      double t10 = -1, t90 = -1;
+      for (const auto& row : h) {
+        const double adv = std::abs(row[col] - h.front()[col]);
+        if (t10 < 0 && adv >= 0.1 * total) t10 = row[0];
+        if (t90 < 0 && adv >= 0.9 * total) t90 = row[0];
+      }
+      return t90 > t10 ? 0.8 * total / (t90 - t10) : 0.0;
+    };
+    c.tip_speed_mean_low_m_s = mean_speed(1);
+    c.tip_speed_mean_high_m_s = mean_speed(2);
     for (std::size_t a = 0; a < c.tip_history.size(); ++a)
       for (std::size_t b = a + 1; b < c.tip_history.size(); ++b) {
         const double dt = c.tip_history[b][0] - c.tip_history[a][0];

@@ -50,6 +50,9 @@ struct Crack {
   // Fastest axial tip advance over any window of at least kTipSpeedWindow (shorter windows measure the
   // lattice, a support per event, not the crack).
   double tip_speed_max_m_s = 0;
+  // Mean speed of each axial tip over the middle 80 % of its advance (0.8 × advance / the time between 10 %
+  // and 90 % of it, as crack_growth.png); 0 when the tip advanced less than 1 mm.
+  double tip_speed_mean_low_m_s = 0, tip_speed_mean_high_m_s = 0;
   static constexpr double kTipSpeedWindow_s = 1e-6;
 };
 

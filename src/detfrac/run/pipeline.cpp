@@ -278,6 +278,8 @@ void add_fracture_summary(const FractureModel& f, const solid::Solid& sol, const
     o["tip_low_m"] = {c.tip_low_m.x(), c.tip_low_m.y(), c.tip_low_m.z()};
     o["tip_high_m"] = {c.tip_high_m.x(), c.tip_high_m.y(), c.tip_high_m.z()};
     o["tip_speed_max_m_s"] = c.tip_speed_max_m_s;
+    o["tip_speed_mean_low_m_s"] = c.tip_speed_mean_low_m_s;
+    o["tip_speed_mean_high_m_s"] = c.tip_speed_mean_high_m_s;
     auto& h = o["tip_history"];
     h = nlohmann::ordered_json::array();
     for (const auto& row : c.tip_history) h.push_back({row[0], row[1], row[2]});
