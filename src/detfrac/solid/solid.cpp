@@ -538,10 +538,12 @@ void Solid::insert_ties(const std::vector<Eigen::Vector3d>& f_before, const std:
 }
 
 void Solid::cohesive_forces() {
-  if (cohesive_->inserted() == 0) return;
+  // Once every tie has opened, f_coh_ stays zero: no need to clear it every step.
+  if (cohesive_->active() == 0 && !coh_nonzero_) return;
   std::fill(f_coh_.begin(), f_coh_.end(), Eigen::Vector3d::Zero());
   opened_.clear();
   cohesive_->add_forces(x_, f_coh_, opened_);
+  coh_nonzero_ = cohesive_->active() > 0;
   for (const auto& [begin, end] : opened_) breaker_->separate(begin, end, t_);
 }
 

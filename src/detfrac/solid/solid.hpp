@@ -171,6 +171,7 @@ class Solid {
   fracture::LinkBreaker* breaker_ = nullptr;
   fracture::CohesiveZones* cohesive_ = nullptr;
   std::vector<Eigen::Vector3d> f_coh_;  // tie forces (internal-force convention)
+  bool coh_nonzero_ = false;            // f_coh_ may hold forces from the last call
   struct Disc {
     std::size_t k;
     Eigen::Vector3d normal_ref;
