@@ -301,10 +301,11 @@ std::vector<KeySpec> build_schema() {
                        "Uniform outward radial velocity given to every particle at t = 0.",
                        [](Case& c, double v) { c.initial.radial_velocity_m_s = v; }));
   // [boundary]
-  s.push_back(
-      quantity("boundary.downstream_velocity", speed(), "\"0 m/s\"", any(),
-               "Axial velocity prescribed on the downstream end set (the upstream end held), for pull tests.",
-               [](Case& c, double v) { c.boundary.downstream_velocity_m_s = v; }));
+  s.push_back(quantity(
+      "boundary.downstream_velocity", speed(), "\"0 m/s\"", any(),
+      "Axial velocity prescribed on the downstream end set, for pull tests. The upstream end is held "
+      "axially (both ends radially too when `tube.ends = \"clamped\"`).",
+      [](Case& c, double v) { c.boundary.downstream_velocity_m_s = v; }));
   s.push_back(quantity("boundary.ramp", time(), "\"1 us\"", non_negative(),
                        "Rise time of `boundary.downstream_velocity`.",
                        [](Case& c, double v) { c.boundary.ramp_s = v; }));

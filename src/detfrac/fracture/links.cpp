@@ -84,7 +84,7 @@ void LinkBreaker::break_entry(std::size_t a, std::int64_t k, double time_s) {
     }
 }
 
-int LinkBreaker::crack(std::size_t k, const Eigen::Vector3d& normal_ref, double time_s) {
+int LinkBreaker::crack(std::size_t k, const Eigen::Vector3d& normal_ref, double time_s, double coplanar_m) {
   if (cracked_[k]) return 0;
   cracked_[k] = 1;
   crack_time_[k] = time_s;
@@ -94,7 +94,7 @@ int LinkBreaker::crack(std::size_t k, const Eigen::Vector3d& normal_ref, double 
   normal_[k] = N;
   // Points within this distance of the plane (lattice points coplanar with X_k, up to round-off) count as
   // on k's side, so a plane through a lattice column cannot leave that column bridging the crack.
-  const double eps = 1e-9 * support_.max_axis_m();
+  const double eps = std::max(1e-9 * support_.max_axis_m(), coplanar_m);
   if (++stamp_value_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
     stamp_value_ = 1;

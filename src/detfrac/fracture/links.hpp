@@ -73,8 +73,11 @@ class LinkBreaker {
   // cracking on parallel planes then slice the body into one-spacing slivers.
   void set_disc_radius(double r_m) { disc_radius_m_ = r_m; }
   // Places the disc of particle k (reference normal N, any length) at time t. Returns the number of links
-  // it broke. Rows to rebuild accumulate until rebuild() is called.
-  int crack(std::size_t k, const Eigen::Vector3d& normal_ref, double time_s);
+  // it broke. Rows to rebuild accumulate until rebuild() is called. Particles within coplanar_m of the
+  // plane (on either side) count as on k's side, the side N points away from: a plane through a lattice
+  // row, tilted by a degree or two, must not put the row's particles on alternating sides of neighbouring
+  // discs, or the row bridges the crack (in-row links cross none of the planes).
+  int crack(std::size_t k, const Eigen::Vector3d& normal_ref, double time_s, double coplanar_m = 0.0);
   // Breaks every remaining link of particle k (a fragment whose F has failed). Returns the count.
   int cut_loose(std::size_t k, double time_s);
   // Rebuilds the shape functions of every particle that lost a link since the last call; returns them.

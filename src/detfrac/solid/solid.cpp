@@ -68,8 +68,13 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
 
   fixed_.assign(n, 0);
   const bool pull = c.boundary.downstream_velocity_m_s != 0.0;
-  if (c.tube.ends == TubeEnds::clamped || pull)
+  // A pulled free tube is held axially only at its upstream end (a sliding grip, like the pulled end):
+  // holding it radially too restrains the Poisson contraction there, and the clamp's bending boundary
+  // layer raises the surface axial stress by ~ν√(3/(1−ν²)) ≈ 60 %, which is not the uniaxial test.
+  if (c.tube.ends == TubeEnds::clamped)
     for (auto i : tube.upstream_end) fixed_[static_cast<std::size_t>(i)] = 1;
+  else if (pull)
+    for (auto i : tube.upstream_end) fixed_[static_cast<std::size_t>(i)] = 3;
   if (c.tube.ends == TubeEnds::clamped)
     for (auto i : tube.downstream_end) fixed_[static_cast<std::size_t>(i)] = 1;
   if (pull)
@@ -157,6 +162,8 @@ void Solid::constrain(std::size_t i, Eigen::Vector3d& v, double vz) const {
     // Pulled end: axial velocity prescribed; held radially and circumferentially when the ends are clamped.
     if (case_.tube.ends == TubeEnds::clamped) v.head<2>().setZero();
     v.z() = vz;
+  } else if (fixed_[i] == 3) {
+    v.z() = 0.0;
   }
 }
 
@@ -329,6 +336,7 @@ void Solid::attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZo
   critical_plastic_strain_ = critical_plastic_strain;
   screen_.assign(x_.size(), 0);
   measure_.assign(x_.size(), -std::numeric_limits<double>::infinity());
+  over_since_s_.assign(x_.size(), std::numeric_limits<double>::infinity());
   // The plastic-strain criterion needs no stress screen: ε̄ is read directly.
   screen_Pa_ = breaker && criterion == FractureCriterion::max_principal ? threshold_Pa : -1;
   if (breaker) breaker->set_disc_radius(kDiscRadiusSpacings * spacing_m_);
@@ -366,21 +374,39 @@ void Solid::refresh_rows(const std::vector<std::size_t>& rows) {
 
 bool Solid::may_crack(std::size_t i, const Eigen::Vector3d& N) const {
   const Eigen::Vector3d n = N.normalized();
-  for (auto k = nbrs_.offset[i]; k < nbrs_.offset[i + 1]; ++k) {
-    const auto j = static_cast<std::size_t>(nbrs_.index[static_cast<std::size_t>(k)]);
-    if (j == i || !breaker_->cracked(j)) continue;
-    // A crack cannot reach i from a cracked neighbour j faster than the Rayleigh wave: link breaking
-    // itself has no speed limit (a tip may advance a support per step), and without this bound the
-    // numerical crack outruns every release wave.
+  const auto& off = nbrs_.offset;
+  const auto& idx = nbrs_.index;
+  // Over the cracked particles m within two supports (i's neighbours' neighbours):
+  // no disc parallel to a nearby crack's, off its plane and over it (within kShadowSpacings of its centre
+  // along the plane). Two parallel discs a spacing apart cut out a one-spacing slab whose particles see
+  // only one-sided supports on both faces (slivers; they shatter the body under a uniform stress). A crack
+  // grows in its own plane or turns; a parallel crack stacks no nearer than two supports. One support was
+  // not enough: a ring crack leaves most of its particles uncracked (the neighbours' discs cut their
+  // links), so the nearest cracked particle of a ring one support away is often outside i's support, and a
+  // second, parallel ring formed there in the same band of stress. The in-plane condition keeps a crack
+  // that tilts by a few degrees along its length from blocking its own extension two supports on.
+  for (auto k = off[i]; k < off[i + 1]; ++k) {
+    const auto j = static_cast<std::size_t>(idx[static_cast<std::size_t>(k)]);
+    for (auto e = off[j]; e < off[j + 1]; ++e) {
+      const auto m = static_cast<std::size_t>(idx[static_cast<std::size_t>(e)]);
+      if (m == i || !breaker_->cracked(m)) continue;
+      const Eigen::Vector3d& nm = breaker_->crack_normal(m);
+      const Eigen::Vector3d d = X_[i] - X_[m];
+      const double off_plane = std::abs(nm.dot(d));
+      if (std::abs(nm.dot(n)) > kParallelCos && off_plane > 0.5 * lattice_spacing_along(X_[m], nm) &&
+          (d - nm.dot(d) * nm).norm() < kShadowSpacings * spacing_m_)
+        return false;
+    }
+  }
+  // A crack cannot reach i from a cracked neighbour j faster than the Rayleigh wave: link breaking itself
+  // has no speed limit (a tip may advance a support per step), and without this bound the numerical crack
+  // outruns every release wave. The bound is causal: it does not hold back a particle that met the
+  // criterion before j cracked (a uniformly loaded ring nucleating at several points then closes at once,
+  // instead of by tips creeping round at c_R while the load keeps rising everywhere ahead of them).
+  for (auto k = off[i]; k < off[i + 1]; ++k) {
+    const auto j = static_cast<std::size_t>(idx[static_cast<std::size_t>(k)]);
+    if (j == i || !breaker_->cracked(j) || over_since_s_[i] <= breaker_->crack_time_s(j)) continue;
     if (t_ - breaker_->crack_time_s(j) < (X_[i] - X_[j]).norm() / rayleigh_m_s_) return false;
-    // No disc parallel to a neighbour's and off its plane: two parallel discs a spacing apart cut out a
-    // one-spacing slab whose particles see only one-sided supports on both faces (slivers; they shatter
-    // the body under a uniform stress). A crack grows in its own plane or turns; parallel cracks stay a
-    // support apart.
-    const Eigen::Vector3d& nj = breaker_->crack_normal(j);
-    if (std::abs(nj.dot(n)) > kParallelCos &&
-        std::abs(nj.dot(X_[i] - X_[j])) > 0.5 * lattice_spacing_along(X_[j], nj))
-      return false;
   }
   return true;
 }
@@ -404,15 +430,33 @@ void Solid::handle_fracture(PhaseTimers& timers) {
         continue;
       }
       if (breaker_->cracked(i)) continue;
-      if (criterion_ == FractureCriterion::max_principal && !screen_[i]) continue;
-      if (criterion_ == FractureCriterion::plastic_strain && plastic_strain(i) < critical_plastic_strain_)
+      constexpr double never = std::numeric_limits<double>::infinity();
+      if ((criterion_ == FractureCriterion::max_principal && !screen_[i]) ||
+          (criterion_ == FractureCriterion::plastic_strain && plastic_strain(i) < critical_plastic_strain_)) {
+        over_since_s_[i] = never;
         continue;
+      }
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
       eig.computeDirect(cauchy_stress(i));
       const double s1 = eig.eigenvalues()(2);
-      if (criterion_ == FractureCriterion::max_principal && s1 < fracture_threshold_Pa_) continue;
+      if (criterion_ == FractureCriterion::max_principal && s1 < fracture_threshold_Pa_) {
+        over_since_s_[i] = never;
+        continue;
+      }
+      over_since_s_[i] = std::min(over_since_s_[i], t_);
       // Crack plane normal: the principal direction, mapped to the reference configuration (N ∝ Fᵀn).
-      const Eigen::Vector3d normal_ref = F_[i].transpose() * eig.eigenvectors().col(2);
+      Eigen::Vector3d normal_ref = F_[i].transpose() * eig.eigenvectors().col(2);
+      // One orientation for every disc of a crack (the eigenvector's sign is arbitrary): the component
+      // of largest magnitude in the local (r, θ, z) frame is positive. With the coplanar tolerance of
+      // LinkBreaker::crack, the lattice points on a plane then fall on the same side of every disc.
+      {
+        const Eigen::Vector3d er = Eigen::Vector3d(X_[i].x(), X_[i].y(), 0.0).normalized();
+        const Eigen::Vector3d local(normal_ref.dot(er), normal_ref.dot(Eigen::Vector3d(-er.y(), er.x(), 0.0)),
+                                    normal_ref.z());
+        Eigen::Index a = 0;
+        local.cwiseAbs().maxCoeff(&a);
+        if (local[a] < 0) normal_ref = -normal_ref;
+      }
       if (!may_crack(i, normal_ref)) continue;
       const double measure = criterion_ == FractureCriterion::max_principal ? s1 : plastic_strain(i);
       candidates_.push_back({i, measure, normal_ref});
@@ -432,7 +476,8 @@ void Solid::handle_fracture(PhaseTimers& timers) {
         is_max = !(measure_[j] > cand.measure || (measure_[j] == cand.measure && j < cand.i));
       }
       if (!is_max) continue;
-      const int cut = breaker_->crack(cand.i, cand.normal_ref, t_);
+      const int cut = breaker_->crack(cand.i, cand.normal_ref, t_,
+                                      kCoplanarSpacings * lattice_spacing_along(X_[cand.i], cand.normal_ref));
       const std::int64_t end = breaker_->broken_links();
       if (cut > 0) discs_.push_back({cand.i, cand.normal_ref, end - cut, end});
     }

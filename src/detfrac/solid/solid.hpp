@@ -121,12 +121,15 @@ class Solid {
   // Lattice spacing along the unit direction n at X: 1 / Σ|n_a|/h_a over the radial, circumferential and
   // axial lattice axes.
   double lattice_spacing_along(const Eigen::Vector3d& X, const Eigen::Vector3d& n) const;
-  static constexpr double kParallelCos = 0.866;  // discs within 30° count as parallel
+  static constexpr double kParallelCos = 0.866;   // discs within 30° count as parallel
+  static constexpr double kShadowSpacings = 2.0;  // a parallel disc is refused over a crack this near
   // Whether particle i may place a disc with reference normal N now (Rayleigh bound, no parallel slices).
   bool may_crack(std::size_t i, const Eigen::Vector3d& N) const;
   // F_I and r_I of row i from the float tables and the current u_ (no fracture correction).
   void row_kinematics(std::size_t i, Eigen::Matrix3d& F, Eigen::Vector3d& r) const;
   static constexpr double kDiscRadiusSpacings = 1.0;  // crack disc radius over the in-plane spacing
+  // Lattice points closer to a disc's plane than this many spacings along its normal count as on it.
+  static constexpr double kCoplanarSpacings = 0.25;
   void compute_forces(const std::vector<Eigen::Vector3d>& x, double t, std::vector<Eigen::Vector3d>& f_int,
                       std::vector<Eigen::Vector3d>& f_ext, PhaseTimers* timers, Mode mode = Mode::advance);
   void apply_constraints(std::vector<Eigen::Vector3d>& v, double t) const;
@@ -191,7 +194,8 @@ class Solid {
     Eigen::Vector3d normal_ref;
   };
   std::vector<Candidate> candidates_;
-  std::vector<double> measure_;  // of this step's candidates, −∞ elsewhere
+  std::vector<double> measure_;       // of this step's candidates, −∞ elsewhere
+  std::vector<double> over_since_s_;  // since when the criterion has held without a break, +∞ if not now
   // Continuity corrections of rebuilt rows (handle_fracture): F = F_kin Fc, r = r_kin + rc.
   std::vector<std::uint8_t> corrected_;
   std::vector<Eigen::Matrix3d> Fc_;
@@ -199,7 +203,7 @@ class Solid {
   std::vector<std::int32_t> inner_;
   std::vector<double> inner_area_;
   std::vector<Eigen::Vector3d> inner_normal_;
-  std::vector<std::uint8_t> fixed_;  // 1: held, 2: prescribed axial velocity
+  std::vector<std::uint8_t> fixed_;  // 1: held, 2: prescribed axial velocity, 3: held axially
   std::vector<std::int32_t> fixed_list_;
   bool forces_current_ = false;
 
