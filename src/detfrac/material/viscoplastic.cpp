@@ -215,11 +215,12 @@ Viscoplastic::StepCheck Viscoplastic::single_step(const Matrix3d& F_a, const Mat
 }
 
 Viscoplastic::Status Viscoplastic::advance(const Matrix3d& F_a, const Matrix3d& F_b, double dt,
-                                           ViscoplasticState& s, int level, UpdateInfo& info) const {
+                                           ViscoplasticState& s, int level, int max_levels,
+                                           UpdateInfo& info) const {
   info.deepest_level = std::max(info.deepest_level, level);
   ViscoplasticState trial = s;
   StepCheck c = single_step(F_a, F_b, dt, trial, p_.coupled_heating);
-  if (!c.too_large || level >= p_.max_substep_levels) {
+  if (!c.too_large || level >= max_levels) {
     if (c.too_large && !p_.coupled_heating) {
       // Explicit heating with the start-of-step rate is what runs away from an overstressed state (the stress
       // part of the step is implicit): heat with the rate the step actually takes instead.
@@ -234,13 +235,14 @@ Viscoplastic::Status Viscoplastic::advance(const Matrix3d& F_a, const Matrix3d& 
     return Status::ok;
   }
   const Matrix3d F_m = 0.5 * (F_a + F_b);
-  const Status first = advance(F_a, F_m, 0.5 * dt, s, level + 1, info);
+  const Status first = advance(F_a, F_m, 0.5 * dt, s, level + 1, max_levels, info);
   if (first != Status::ok) return first;
-  return advance(F_m, F_b, 0.5 * dt, s, level + 1, info);
+  return advance(F_m, F_b, 0.5 * dt, s, level + 1, max_levels, info);
 }
 
 Viscoplastic::Status Viscoplastic::update(const Matrix3d& F_old, const Matrix3d& F_new, double dt_s,
-                                          ViscoplasticState& s, Matrix3d& P, UpdateInfo* info) const {
+                                          ViscoplasticState& s, Matrix3d& P, UpdateInfo* info,
+                                          int max_levels) const {
   UpdateInfo local;
   UpdateInfo& inf = info ? *info : local;
   inf = UpdateInfo{};
@@ -251,7 +253,8 @@ Viscoplastic::Status Viscoplastic::update(const Matrix3d& F_old, const Matrix3d&
   if (!(J_new > 0)) return Status::non_finite;
 
   ViscoplasticState work = s;
-  const Status st = advance(F_old, F_new, dt_s, work, 0, inf);
+  const int levels = max_levels < 0 ? p_.max_substep_levels : std::min(max_levels, p_.max_substep_levels);
+  const Status st = advance(F_old, F_new, dt_s, work, 0, levels, inf);
   if (st != Status::ok) return st;
   const Matrix3d P_new = work.tau * F_new.inverse().transpose();
   if (!finite(P_new)) return Status::non_finite;

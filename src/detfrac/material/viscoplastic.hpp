@@ -115,8 +115,10 @@ class Viscoplastic {
 
   // One step F_old -> F_new over dt_s (see the header note for L and the rotation). Updates s and returns the
   // first Piola–Kirchhoff stress P = τ F_new⁻ᵀ (f^int_iI = Σ V ∂N_I/∂X_j P_ij).
+  // max_levels < 0 takes the parameters' max_substep_levels; a smaller value caps the bisection for this
+  // call.
   Status update(const Eigen::Matrix3d& F_old, const Eigen::Matrix3d& F_new, double dt_s, ViscoplasticState& s,
-                Eigen::Matrix3d& P, UpdateInfo* info = nullptr) const;
+                Eigen::Matrix3d& P, UpdateInfo* info = nullptr, int max_levels = -1) const;
 
   double flow_stress(double eqps, double T_K) const;  // g [Pa]
   // ε̄̇ = ε̇0 (σ̄/g)^m [1/s], overflow-safe.
@@ -146,7 +148,7 @@ class Viscoplastic {
   StepCheck single_step(const Eigen::Matrix3d& F_a, const Eigen::Matrix3d& F_b, double dt_s,
                         ViscoplasticState& s, bool coupled_heating) const;
   Status advance(const Eigen::Matrix3d& F_a, const Eigen::Matrix3d& F_b, double dt_s, ViscoplasticState& s,
-                 int level, UpdateInfo& info) const;
+                 int level, int max_levels, UpdateInfo& info) const;
 
   ViscoplasticParams p_;
 };

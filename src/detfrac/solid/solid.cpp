@@ -226,7 +226,12 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
           ok = law_.first_piola(F, P);
           if (ok) psi = law_.energy_density(F);
         } else if (mode == Mode::advance) {
-          ok = vp_->update(F_committed_[i], F, dt_, vp_state_[i], P) == material::Viscoplastic::Status::ok;
+          // A cracked particle may be a flap or fragment under wild strain increments, where the bisection
+          // ran to its 4096 sub-steps in every step (one such particle slowed a Chao run 40-fold); its
+          // update is capped at 64 sub-steps.
+          const int levels = breaker_ && breaker_->damage(i) > 0 ? kDamagedSubstepLevels : -1;
+          ok = vp_->update(F_committed_[i], F, dt_, vp_state_[i], P, nullptr, levels) ==
+               material::Viscoplastic::Status::ok;
           if (ok) F_committed_[i] = F;
         } else {
           ok = F.determinant() > 0;

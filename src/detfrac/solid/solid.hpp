@@ -121,8 +121,9 @@ class Solid {
   // Lattice spacing along the unit direction n at X: 1 / Σ|n_a|/h_a over the radial, circumferential and
   // axial lattice axes.
   double lattice_spacing_along(const Eigen::Vector3d& X, const Eigen::Vector3d& n) const;
-  static constexpr double kParallelCos = 0.866;   // discs within 30° count as parallel
-  static constexpr double kShadowSpacings = 2.0;  // a parallel disc is refused over a crack this near
+  static constexpr double kParallelCos = 0.866;    // discs within 30° count as parallel
+  static constexpr double kShadowSpacings = 2.0;   // a parallel disc is refused over a crack this near
+  static constexpr int kDamagedSubstepLevels = 6;  // bisection depth of a cracked particle's material update
   // Whether particle i may place a disc with reference normal N now (Rayleigh bound, no parallel slices).
   bool may_crack(std::size_t i, const Eigen::Vector3d& N) const;
   // F_I and r_I of row i from the float tables and the current u_ (no fracture correction).
