@@ -242,7 +242,7 @@ void write_crack_map(const fracture::LinkBreaker& br, const fs::path& path) {
   t.write(path);
 }
 
-void add_fracture_summary(const FractureModel& f, const solid::Solid& sol, const Setup& s,
+void add_fracture_summary(const Case& c, const FractureModel& f, const solid::Solid& sol, const Setup& s,
                           nlohmann::ordered_json& fj) {
   const auto& br = *f.breaker;
   double first = std::numeric_limits<double>::infinity();
@@ -250,6 +250,21 @@ void add_fracture_summary(const FractureModel& f, const solid::Solid& sol, const
   fj["broken_links"] = br.separated_links();
   fj["cut_links"] = br.broken_links();
   fj["severed"] = br.severed(s.tube.upstream_end, s.tube.downstream_end);
+  if (c.notch.enabled) {
+    // Each side of the notch on its own (the 3 in Chao tube failed on both): is the wall behind the notch
+    // (the ring at the notch centre, within 45° of the opposite side) cut off from that end?
+    std::vector<std::int32_t> back;
+    const auto& X = s.tube.position_m;
+    const double half_dz = 0.5 * s.tube.lattice.dz_m;
+    for (std::size_t i = 0; i < X.size(); ++i) {
+      const double dth = std::remainder(std::atan2(X[i].y(), X[i].x()) - c.notch.theta_rad - std::numbers::pi,
+                                        2 * std::numbers::pi);
+      if (std::abs(X[i].z() - c.notch.z_center_m) <= half_dz && std::abs(dth) < std::numbers::pi / 4)
+        back.push_back(static_cast<std::int32_t>(i));
+    }
+    fj["severed_upstream"] = br.severed(s.tube.upstream_end, back);
+    fj["severed_downstream"] = br.severed(back, s.tube.downstream_end);
+  }
   fj["first_break_time_s"] = std::isfinite(first) ? nlohmann::ordered_json(first) : nlohmann::ordered_json();
   fj["rayleigh_speed_m_s"] = sol.rayleigh_speed_m_s();
   fj["free_particles"] = br.free_particles();
@@ -480,7 +495,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     }
   }
   if (gas_run) gas::add_gas_summary(*gas_run, j);
-  if (fracture.breaker) add_fracture_summary(fracture, sol, s, j["fracture"]);
+  if (fracture.breaker) add_fracture_summary(c, fracture, sol, s, j["fracture"]);
   auto& tj = j["timers_s"];
   for (const auto& name : timers.names()) tj[name] = timers.seconds(name);
   io::write_text_file(opt.out_dir / "summary.json", j.dump(2) + "\n");
