@@ -47,6 +47,14 @@ for k in version case nodes links steps dt_s t_end_s wall_s threads node_steps_p
   grep -q "\"$k\"" res/summary.json || { echo "FAIL: summary.json lacks $k"; fail=1; }
 done
 ls -a res | grep -q '\.tmp' && { echo "FAIL: temporary files left in res/"; fail=1; }
+# A numerical blow-up: exit 3, the message says where and when, and the last good state is written. The
+# wall is launched outward at 7 km/s, above the dilatational wave speed (6.1 km/s) that bounds any material
+# speed, which the solver's state check must report as a blow-up.
+expect 3 "blow-up at particle" run "$src/cases/chao_2in.toml" --out blow --threads 1 "${small[@]}" \
+  --set 'material.model="elastic"' --set fracture.enabled=false --set 'load.source="none"' \
+  --set 'initial.radial_velocity="7000 m/s"' --set 'time.end="10 us"' --set 'probe=[]'
+grep -qF "last good state" err.txt || { echo "FAIL: the blow-up message lacks the last good state"; fail=1; }
+[ -s blow/particles.pvd ] && [ -s blow/summary.json ] || { echo "FAIL: a blow-up left no last good state"; fail=1; }
 # Gas: a gas-only case checks and runs (coarse and short here), an uncalibrated fill is refused with exit 2.
 expect 0 "model CJ state" check "$src/cases/detonation_100kPa.toml"
 expect 2 "gas.cfl" check "$src/cases/detonation_100kPa.toml" --set gas.cfl=0.4

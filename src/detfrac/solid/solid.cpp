@@ -55,6 +55,10 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   const double ds = std::sqrt(c.tube.mean_radius_m() * tube.lattice.dtheta_rad * tube.lattice.dz_m);
   stab_c_ = c.meshfree.stabilisation * c.material.youngs_modulus_Pa / (ds * ds);
   spacing_m_ = ds;
+  {
+    const double E = c.material.youngs_modulus_Pa, nu = c.material.poisson_ratio;
+    dilatational_m_s_ = std::sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu) * c.material.density_kg_m3));
+  }
   h_r_m_ = tube.lattice.dr_m;
   h_theta_m_ = c.tube.mean_radius_m() * tube.lattice.dtheta_rad;
   h_z_m_ = tube.lattice.dz_m;
@@ -598,22 +602,37 @@ void Solid::cohesive_forces() {
 }
 
 void Solid::check_state() {
+  // A blow-up is caught while the state is still finite: no material point of this problem moves faster
+  // than the dilatational wave speed (wall speeds are ~100 m/s), so a particle above it is a numerical
+  // instability, and the last good state (from the previous check) is still physical. Waiting for
+  // non-finite numbers let one run carry a 1e301 J kinetic energy through its last "good" state.
   const std::size_t n = x_.size();
-  std::int64_t bad = -1;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i)
-    if (!v_half_[i].allFinite() || !x_[i].allFinite()) {
-#pragma omp critical
-      bad = static_cast<std::int64_t>(i);
-    }
-  if (bad >= 0 || !std::isfinite(energy_.kinetic_J)) {
-    const auto i = static_cast<std::size_t>(std::max<std::int64_t>(bad, 0));
-    throw NumericalError(fmt::format(
-        "non-finite state at particle {} (X = ({:.4g}, {:.4g}, {:.4g}) m) at t = {:.6g} s, step {}; "
-        "the last good state is from t = {:.6g} s",
-        i, X_[i].x(), X_[i].y(), X_[i].z(), t_, steps_, good_t_));
+  double v2_max = 0;
+  bool finite = std::isfinite(energy_.kinetic_J);
+#pragma omp parallel for schedule(static) reduction(max : v2_max) reduction(&& : finite)
+  for (std::size_t i = 0; i < n; ++i) {
+    finite = finite && v_half_[i].allFinite() && x_[i].allFinite();
+    v2_max = std::max(v2_max, v_half_[i].squaredNorm());
   }
-  save_good_state();
+  const double limit_m_s = dilatational_m_s_;
+  if (finite && v2_max <= limit_m_s * limit_m_s) {
+    save_good_state();
+    return;
+  }
+  std::size_t worst = 0;
+  double worst_v2 = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v2 = v_half_[i].allFinite() && x_[i].allFinite() ? v_half_[i].squaredNorm()
+                                                                  : std::numeric_limits<double>::infinity();
+    if (v2 > worst_v2) worst_v2 = v2, worst = i;
+  }
+  const double damage = breaker_ ? breaker_->damage(worst) : 0.0;
+  throw NumericalError(fmt::format(
+      "blow-up at particle {} (X = ({:.4g}, {:.4g}, {:.4g}) m, damage {:.2f}): speed {:.3g} m/s, above the "
+      "dilatational wave speed {:.4g} m/s, at t = {:.6g} s, step {}; the last good state is from t = {:.6g} "
+      "s",
+      worst, X_[worst].x(), X_[worst].y(), X_[worst].z(), damage, std::sqrt(worst_v2), limit_m_s, t_, steps_,
+      good_t_));
 }
 
 void Solid::save_good_state() {

@@ -187,7 +187,7 @@ class Solid {
   FractureCriterion criterion_ = FractureCriterion::max_principal;
   double fracture_threshold_Pa_ = 0, critical_plastic_strain_ = 0;
   double screen_Pa_ = -1;  // < 0: no screening in the kinematics loop
-  double rayleigh_m_s_ = 0, spacing_m_ = 0;
+  double rayleigh_m_s_ = 0, dilatational_m_s_ = 0, spacing_m_ = 0;
   std::vector<std::uint8_t> screen_;  // per particle: the criterion may hold
   struct Candidate {
     std::size_t i;
