@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -241,7 +242,11 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
           ok = F.determinant() > 0;
           if (ok) P = vp_state_[i].tau * F.inverse().transpose();
         }
-        if (!ok && breaker_ && breaker_->damage(i) > 0) {
+        if (breaker_ && screen_[i] == 2) {
+          P.setZero();  // a fragment waiting to be cut loose (handle_fracture)
+          psi = 0;
+          ok = true;
+        } else if (!ok && breaker_ && breaker_->damage(i) > 0) {
           // A cracked particle whose remaining neighbours have turned it inside out is a fragment, not a
           // blow-up: it carries no stress from now on and loses its last links (handle_fracture).
           P.setZero();
@@ -523,9 +528,24 @@ void Solid::handle_fracture(PhaseTimers& timers) {
     } else {
       Fc_[i] = F_new.inverse() * F_[i];
       rc_[i] = cR_[i] / stab_c_ - r_new;
+      // The correction multiplies every later increment, δF = δF_new Fc, so the particle's stiffness grows
+      // with |Fc|²: a rebuilt row whose one-sided functions see a very different F (a flap or a crack that
+      // opened beside it) became unstable at the step size (a Chao run blew up from 100 m/s to 8 km/s within
+      // 50 steps). Beyond kMaxCorrection the particle is a fragment and is cut loose; below it the step
+      // shrinks with the largest correction.
+      const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(Fc_[i]).singularValues();
+      const double stretch = std::max(sv(0), 1.0 / std::max(sv(2), 1e-300));
+      if (stretch > kMaxCorrection) {
+        screen_[i] = 2;  // carries no stress from now on; handle_fracture cuts its links in the next step
+        Fc_[i].setIdentity();
+        rc_[i].setZero();
+      } else {
+        correction_max_ = std::max(correction_max_, stretch);
+      }
     }
     corrected_[i] = 1;
   }
+  dt_ = std::min(dt_, dt_base_ / (breaker_->gradient_growth() * correction_max_));
   const double U_before = strain_energy_;
   std::vector<Eigen::Vector3d> f_before;
   if (cohesive_ && !discs_.empty()) f_before = f_int_;

@@ -124,6 +124,10 @@ class Solid {
   static constexpr double kParallelCos = 0.866;    // discs within 30° count as parallel
   static constexpr double kShadowSpacings = 2.0;   // a parallel disc is refused over a crack this near
   static constexpr int kDamagedSubstepLevels = 6;  // bisection depth of a cracked particle's material update
+  // Largest stretch (singular value, or its inverse) of a rebuilt row's kinematic correction Fc kept; beyond
+  // it the particle is cut loose.
+  static constexpr double kMaxCorrection = 2.0;
+  double correction_max_ = 1.0;  // the largest kept so far (the step shrinks by it)
   // Whether particle i may place a disc with reference normal N now (Rayleigh bound, no parallel slices).
   bool may_crack(std::size_t i, const Eigen::Vector3d& N) const;
   // F_I and r_I of row i from the float tables and the current u_ (no fracture correction).
