@@ -6,9 +6,12 @@ round the tube both ways from the notch line), whether the tube is severed on th
 after the front passed the notch; the mean tip speeds; the wall time and node-steps/s of the run.
 
     /usr/bin/python3 scripts/validation/chao_metrics.py OUT_DIR [OUT_DIR ...] [--json FILE] [--markdown]
+                                                         [--until T_S]
 
 Reads each OUT_DIR's resolved.toml, summary.json and crack_map.csv (detfrac run). Prints one line per run, or
-a Markdown table with --markdown; --json writes the numbers of every run to FILE.
+a Markdown table with --markdown; --json writes the numbers of every run to FILE. --until T_S counts only the
+links separated by T_S seconds (the crack numbers of an earlier moment of the same run; the severance flags
+and tip speeds stay those of the run's end).
 
 Definitions (in the reference configuration, angles from the notch line in [-180, 180)):
   * the crack of a side: the broken links beyond that notch end (z below the notch start, or above its
@@ -56,7 +59,7 @@ def front_at_notch_s(summary, info):
     return info["zc"] / 2402.1
 
 
-def metrics(out):
+def metrics(out, until_s=None):
     out = Path(out)
     info = fracture.run_info(out)
     summary = json.loads((out / "summary.json").read_text())
@@ -81,6 +84,10 @@ def metrics(out):
     first = fr.get("first_break_time_s")
     res["first_break_after_front_s"] = (first - t_front) if first is not None else None
     cm = fracture.read_crack_map(out) if (out / "crack_map.csv").exists() else None
+    if cm is not None and until_s is not None:
+        keep = cm["t"] <= until_s
+        cm = {k: v[keep] for k, v in cm.items()}
+        res["until_s"] = until_s
     z0, z1 = info["zc"] - 0.5 * info["ln"], info["zc"] + 0.5 * info["ln"]
     for side in ("upstream", "downstream"):
         res[side] = {"axial_length_m": 0.0, "circumferential_extent_deg": 0.0, "branched": False,
@@ -139,18 +146,18 @@ HEADER = ("| run | particles | notch (mm) | first break after the front (µs) | 
 
 
 def main(argv):
-    outs = [a for a in argv if not a.startswith("--")]
     md = "--markdown" in argv
     js = argv[argv.index("--json") + 1] if "--json" in argv else None
-    if js:
-        outs = [o for o in outs if o != js]
+    until = float(argv[argv.index("--until") + 1]) if "--until" in argv else None
+    values = {js, argv[argv.index("--until") + 1] if "--until" in argv else None}
+    outs = [a for a in argv if not a.startswith("--") and a not in values]
     if not outs:
         print(__doc__)
         return 2
     rows = []
     for o in outs:
         try:
-            rows.append(metrics(o))
+            rows.append(metrics(o, until))
         except (OSError, ValueError, KeyError) as e:
             print(f"chao_metrics: {o}: {e}", file=sys.stderr)
             return 1

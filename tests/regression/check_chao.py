@@ -1,0 +1,94 @@
+#!/usr/bin/python3
+"""check_chao.py — the reviewed crack numbers of the Chao regression run (tests/regression/chao_regression.sh)
+and their tolerances; exits 1 when a number leaves its band.
+
+    check_chao.py --case | --end     print the case or the end time the run uses
+    check_chao.py OUT_DIR            check the run in OUT_DIR
+
+The run: cases/chao_2in.toml as shipped (34.6k particles, 180 kPa gas load, thermo-viscoplastic Al,
+sigma_1 >= 1.8 sigma_0), stopped at 0.26 ms, 70 us after the detonation front passed the notch centre.
+What is physics and what is baseline:
+  * checked against physics: the first link breaks in the notch ligament within a few microseconds of the
+    front (the 0.29 mm ligament carries about three times the wall's hoop stress p R/h, 141 MPa static at
+    p_CJ = 6.2 MPa, so it yields and hardens to the threshold within the CJ spike, while the intact wall stays
+    below sigma_1 = 495 MPa); both tips stay below the Rayleigh speed (2876 m/s); neither side has severed
+    (the run to 0.4 ms does not sever either).
+  * regression baseline: the axial crack lengths past each notch end at the run's end, 22.0 mm upstream and
+    15.7 mm downstream (this run, 2 threads). The default run to 0.4 ms agrees (scripts/validation/
+    chao_metrics.py --until on it): 22.0 / 11.0 mm at 0.2600 ms and 22.0 / 15.7 mm from 0.2603 ms, when the
+    next lattice ring of the downstream crack separated; the run stops at the first step past 0.26 ms. That
+    is a mean tip speed of about 330 and 240 m/s since the first break, 0.08-0.12 c_R, the range of dynamic
+    ductile crack growth; no measured Chao crack speed exists to compare with (reference_data.md §1c: NOT
+    FOUND).
+Tolerances: crack extents move by a lattice ring (3.16 mm) or more with rounding-level detail (the notched-
+tube test showed the tips moving by millimetres with a change of summation order), so lengths are checked
+to +-40 % or two rings, whichever is larger; the first break to +-3 us.
+"""
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts" / "validation"))
+
+CASE = "chao_2in"
+END = "0.26 ms"
+RAYLEIGH_M_S = 2876.0
+RING_M = 3.16e-3
+
+# Reviewed values (value, tolerance; None: the length band below).
+EXPECTED = {
+    "first_break_after_front_s": (3.5e-6, 3e-6),
+    "upstream_axial_length_m": (22.0e-3, None),
+    "downstream_axial_length_m": (15.7e-3, None),
+}
+
+
+def band(value, tol_rel=0.4, rings=2):
+    return max(tol_rel * value, rings * RING_M)
+
+
+def main(argv):
+    if argv and argv[0] == "--case":
+        print(CASE)
+        return 0
+    if argv and argv[0] == "--end":
+        print(END)
+        return 0
+    if not argv:
+        print(__doc__)
+        return 2
+    import chao_metrics
+
+    m = chao_metrics.metrics(argv[0])
+    got = {
+        "first_break_after_front_s": m["first_break_after_front_s"],
+        "upstream_axial_length_m": m["upstream"]["axial_length_m"],
+        "downstream_axial_length_m": m["downstream"]["axial_length_m"],
+    }
+    fails = []
+    for key, (ref, tol) in EXPECTED.items():
+        if ref is None:
+            continue
+        t = tol if tol is not None else band(ref)
+        v = got[key]
+        ok = v is not None and abs(v - ref) <= t
+        print(f"{'ok  ' if ok else 'FAIL'} {key}: {v!r} (reviewed {ref:.4g} +- {t:.3g})")
+        if not ok:
+            fails.append(key)
+    for side in ("upstream", "downstream"):
+        s = m[f"tip_speed_{side}_m_s"]
+        ok = 0 < s < RAYLEIGH_M_S
+        print(f"{'ok  ' if ok else 'FAIL'} {side} mean tip speed {s:.0f} m/s in (0, c_R = {RAYLEIGH_M_S:.0f})")
+        if not ok:
+            fails.append(f"tip_speed_{side}")
+    for side in ("upstream", "downstream"):
+        ok = not m[f"severed_{side}"]
+        print(f"{'ok  ' if ok else 'FAIL'} not severed {side} at {END}")
+        if not ok:
+            fails.append(f"severed_{side}")
+    print(json.dumps({k: m[k] for k in ("broken_links", "wall_s", "node_steps_per_s")}))
+    return 1 if fails else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
