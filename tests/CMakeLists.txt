@@ -33,7 +33,7 @@ add_test(NAME paraview_reads_output
 set_tests_properties(paraview_reads_output PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
 # Regression (issue 7): a coarse, short Chao run through the command line, its crack numbers against the
-# reviewed values of tests/regression/check_chao.py. About 3 min on 2 cores.
+# reviewed values of tests/regression/check_chao.py. About 5 min on 2 cores.
 add_test(NAME chao_regression
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/chao_regression.sh $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
 set_tests_properties(chao_regression PROPERTIES LABELS regression TIMEOUT 1500)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# chao_regression.sh — the regression test of issue 7: a coarse, short Chao run (cases/chao_REGRESSION_CASE
-# at the default 34.6k particles, to REGRESSION_END) through the real command line, then its crack numbers
+# chao_regression.sh — the regression test of issue 7: a coarse, short Chao run (the case check_chao.py names,
+# at the default 34.6k particles, to its end time) through the real command line, then its crack numbers
 # (scripts/validation/chao_metrics.py) against the reviewed values in check_chao.py.
 # Usage: chao_regression.sh <detfrac binary> <source dir>
 set -euo pipefail

@@ -6,20 +6,19 @@ and their tolerances; exits 1 when a number leaves its band.
     check_chao.py OUT_DIR            check the run in OUT_DIR
 
 The run: cases/chao_2in.toml as shipped (34.6k particles, 180 kPa gas load, thermo-viscoplastic Al,
-sigma_1 >= 1.8 sigma_0), stopped at 0.26 ms, 70 us after the detonation front passed the notch centre.
+sigma_1 >= 2.0 sigma_0), to its end time 0.4 ms (coarse, and shorter than the 0.59 ms of the 280k run).
 What is physics and what is baseline:
-  * checked against physics: the first link breaks in the notch ligament within a few microseconds of the
-    front (the 0.29 mm ligament carries about three times the wall's hoop stress p R/h, 141 MPa static at
-    p_CJ = 6.2 MPa, so it yields and hardens to the threshold within the CJ spike, while the intact wall stays
-    below sigma_1 = 495 MPa); both tips stay below the Rayleigh speed (2876 m/s); neither side has severed
-    (the run to 0.4 ms does not sever either).
-  * regression baseline: the axial crack lengths past each notch end at the run's end, 22.0 mm upstream and
-    15.7 mm downstream (this run, 2 threads). The default run to 0.4 ms agrees (scripts/validation/
-    chao_metrics.py --until on it): 22.0 / 11.0 mm at 0.2600 ms and 22.0 / 15.7 mm from 0.2603 ms, when the
-    next lattice ring of the downstream crack separated; the run stops at the first step past 0.26 ms. That
-    is a mean tip speed of about 330 and 240 m/s since the first break, 0.08-0.12 c_R, the range of dynamic
-    ductile crack growth; no measured Chao crack speed exists to compare with (reference_data.md §1c: NOT
-    FOUND).
+  * checked against physics: the first link breaks in the notch ligament some 30 us after the front passed
+    the notch centre (the 0.29 mm ligament carries about three times the wall's hoop stress p R/h, 141 MPa
+    static at p_CJ = 6.2 MPa; it yields and must harden to sigma_1 = 550 MPa, which takes the bulging that
+    follows the CJ spike); both tips stay below the Rayleigh speed (2876 m/s); neither side severs.
+  * against the experiment (reference_data.md §1c, 2 in): the crack nearer the detonation (upstream) curves
+    one way (not branched), the one farther from it (downstream) branches both ways round the tube.
+  * regression baseline: the axial crack lengths past each notch end, 16 mm upstream and 22 mm downstream at
+    0.4 ms (the default run, docs/validation.md; 1 and 2 threads give the same numbers). The tips start
+    past the notch ends at about 0.30 ms, so that is a mean tip speed of about 160 and 220 m/s, 0.06-0.08
+    c_R, the range of dynamic ductile crack growth; no measured Chao crack speed exists to compare with
+    (reference_data.md §1c: NOT FOUND).
 Tolerances: crack extents move by a lattice ring (3.16 mm) or more with rounding-level detail (the notched-
 tube test showed the tips moving by millimetres with a change of summation order), so lengths are checked
 to +-40 % or two rings, whichever is larger; the first break to +-3 us.
@@ -31,15 +30,15 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts" / "validation"))
 
 CASE = "chao_2in"
-END = "0.26 ms"
+END = "0.4 ms"
 RAYLEIGH_M_S = 2876.0
 RING_M = 3.16e-3
 
 # Reviewed values (value, tolerance; None: the length band below).
 EXPECTED = {
-    "first_break_after_front_s": (3.5e-6, 3e-6),
-    "upstream_axial_length_m": (22.0e-3, None),
-    "downstream_axial_length_m": (15.7e-3, None),
+    "first_break_after_front_s": (32.2e-6, 3e-6),
+    "upstream_axial_length_m": (16.0e-3, None),
+    "downstream_axial_length_m": (22.0e-3, None),
 }
 
 
@@ -81,6 +80,12 @@ def main(argv):
         print(f"{'ok  ' if ok else 'FAIL'} {side} mean tip speed {s:.0f} m/s in (0, c_R = {RAYLEIGH_M_S:.0f})")
         if not ok:
             fails.append(f"tip_speed_{side}")
+    for side, want in (("upstream", False), ("downstream", True)):
+        ok = m[side]["branched"] == want
+        print(f"{'ok  ' if ok else 'FAIL'} {side} crack {'branched' if want else 'not branched'} "
+              f"(theta {m[side]['theta_min_deg']:.0f}..{m[side]['theta_max_deg']:.0f} deg from the notch line)")
+        if not ok:
+            fails.append(f"branched_{side}")
     for side in ("upstream", "downstream"):
         ok = not m[f"severed_{side}"]
         print(f"{'ok  ' if ok else 'FAIL'} not severed {side} at {END}")
