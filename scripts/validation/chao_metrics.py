@@ -46,17 +46,15 @@ def angular_extent_deg(th_rel):
     return float(360.0 - gaps.max())
 
 
-def front_at_notch_s(summary, info):
-    """Time the detonation front passes the notch centre (s): from the gas run's front when there is one,
-    else from the CJ speed of the analytic load."""
+def front_at_notch_s(summary, info, out):
+    """Time the detonation front passes the notch centre (s): from the gas run when there was one, else from
+    the analytic load's CJ speed in resolved.toml (the front reaches z = 0 at t = 0 in both)."""
     g = summary.get("gas") or {}
     if g.get("notch_arrival_s") is not None and g.get("arrival_at_z0_s") is not None:
-        return float(g["notch_arrival_s"]) - float(g["arrival_at_z0_s"])  # the front reaches z = 0 at t = 0
-    load = (summary.get("solid") or {}).get("load") or {}
-    u = load.get("cj_speed_m_s") or load.get("speed_m_s")
-    if u:
-        return info["zc"] / float(u)
-    return info["zc"] / 2402.1
+        return float(g["notch_arrival_s"]) - float(g["arrival_at_z0_s"])
+    resolved = (out / "resolved.toml").read_text() if (out / "resolved.toml").exists() else ""
+    u = fracture.deck_value(resolved, "load", "cj_speed")
+    return info["zc"] / float(u) if isinstance(u, float) and u > 0 else None
 
 
 def metrics(out, until_s=None):
@@ -79,10 +77,10 @@ def metrics(out, until_s=None):
         "severed_downstream": bool(fr.get("severed_downstream", False)),
         "free_particles": fr.get("free_particles", 0),
     }
-    t_front = front_at_notch_s(summary, info)
+    t_front = front_at_notch_s(summary, info, out)
     res["front_at_notch_s"] = t_front
     first = fr.get("first_break_time_s")
-    res["first_break_after_front_s"] = (first - t_front) if first is not None else None
+    res["first_break_after_front_s"] = (first - t_front) if first is not None and t_front is not None else None
     cm = fracture.read_crack_map(out) if (out / "crack_map.csv").exists() else None
     if cm is not None and until_s is not None:
         keep = cm["t"] <= until_s
