@@ -523,6 +523,11 @@ void Solid::handle_fracture(PhaseTimers& timers) {
     Eigen::Vector3d r_new;
     row_kinematics(i, F_new, r_new);
     if (shapes_.basis_terms[i] == 0 || !(std::abs(F_new.determinant()) > 0)) {
+      // No usable support of its own (too few visible neighbours for any basis): the particle cannot deform,
+      // yet its remaining links keep it in its neighbours' rows, which then drive an undescribed point of
+      // tiny mass (a Chao run blew up there: 2.3e9 m/s^2 internal acceleration on a particle with damage
+      // 0.91, det F = 1). It is a fragment; it is cut loose in the next step, like an over-corrected row.
+      if (shapes_.basis_terms[i] == 0 && breaker_->damage(i) < 1.0) screen_[i] = 2;
       Fc_[i].setIdentity();
       rc_[i].setZero();
     } else {
@@ -647,12 +652,18 @@ void Solid::check_state() {
     if (v2 > worst_v2) worst_v2 = v2, worst = i;
   }
   const double damage = breaker_ ? breaker_->damage(worst) : 0.0;
+  // What drove it: the forces on the particle (per unit mass, to compare with the step) and its kinematics.
+  const double m = mass_[worst];
+  const double coh = f_coh_.empty() ? 0.0 : f_coh_[worst].norm();
+  const bool corrected = !corrected_.empty() && corrected_[worst];
   throw NumericalError(fmt::format(
       "blow-up at particle {} (X = ({:.4g}, {:.4g}, {:.4g}) m, damage {:.2f}): speed {:.3g} m/s, above the "
       "dilatational wave speed {:.4g} m/s, at t = {:.6g} s, step {}; the last good state is from t = {:.6g} "
-      "s",
+      "s. Accelerations there: internal {:.3g}, pressure {:.3g}, cohesive {:.3g} m/s^2; det F {:.3g}, basis "
+      "terms {}, rebuilt row {}, step {:.3g} s",
       worst, X_[worst].x(), X_[worst].y(), X_[worst].z(), damage, std::sqrt(worst_v2), limit_m_s, t_, steps_,
-      good_t_));
+      good_t_, f_int_[worst].norm() / m, f_ext_[worst].norm() / m, coh / m, F_[worst].determinant(),
+      shapes_.basis_terms[worst], corrected ? "yes" : "no", dt_));
 }
 
 void Solid::save_good_state() {
