@@ -11,6 +11,10 @@
 //    both notch ends slower than the Rayleigh wave, reproduction holds after breaking, and the energy
 //    balance (released energy and cohesive work counted) stays within 1 %; with a cohesive law the opened
 //    ties have dissipated G_c times their area.
+//  * the through-thickness stress of the criterion (fracture.stress = "through_thickness") keeps the membrane
+//    stress of a uniform expansion exactly and removes the bending stress of an inextensional ovalisation
+//    (Kirchhoff-Love kinematics: hoop strain 3cζ cos2θ/(R(R+ζ)), zero on the mid-surface, whose volume
+//    average over cell-centred layers vanishes identically);
 //  * an intact tube pulled at one end severs in one circumferential crack where the reflected wave first
 //    passes the threshold, and nowhere else.
 #include <gtest/gtest.h>
@@ -363,4 +367,70 @@ TEST(Fracture, CohesiveNotchedTubeDissipatesTheFractureEnergy) {
       "work %.3g J, G_c A_open %.3g J\n",
       coh.inserted(), coh.opened(), 1e6 * opened_area, 1e6 * crack_area, coh.dissipated_J(),
       sim.solid->energies().cohesive_J, Gc * opened_area);
+}
+
+// Membrane kept, bending removed: an elastic tube is put into (a) a uniform radial expansion x = (1+e)X in
+// the cross-section (homogeneous F: every particle carries the same stress), (b) an inextensional ovalisation
+// of amplitude c (u_r = c cos 2θ, u_θ = −(c/2) sin 2θ + 1.5 c ζ/R sin 2θ with ζ = r − R: zero mid-surface
+// strain, hoop bending strain 3cζ cos2θ/(R(R+ζ))), and (c) both. The column average of (a) equals the
+// particle stress to the round-off of the float kinematics tables (1e-6, as the patch test); that of (b) is a
+// small fraction of the surface bending stress (the MLS approximation error of the trigonometric field;
+// exactly zero for the continuum field); that of (c) is (a)'s.
+TEST(Fracture, ThroughThicknessStressKeepsMembraneAndDropsBending) {
+  Sim sim({"tube.length=\"40 mm\"", "notch.enabled=false", "particles.spacing=\"1.5 mm\"", "probe=[]",
+           "fracture.enabled=true", "fracture.stress=\"through_thickness\""});
+  const double R = sim.c().tube.mean_radius_m();
+  const double e = 1e-3, c = 2e-5;  // c: surface bending strain 3c(h/3)/R² ≈ 1.5e-4
+  const auto& X = sim.solid->reference();
+  auto hoop = [&](const Eigen::Matrix3d& s, const Eigen::Vector3d& Xi) {
+    const Eigen::Vector3d et = Eigen::Vector3d(-Xi.y(), Xi.x(), 0).normalized();
+    return et.dot(s * et);
+  };
+  auto configure = [&](double expansion, double oval) {
+    std::vector<Eigen::Vector3d> x(X.size());
+    for (std::size_t i = 0; i < X.size(); ++i) {
+      const double r = std::hypot(X[i].x(), X[i].y()), th = std::atan2(X[i].y(), X[i].x()), zeta = r - R;
+      const double ur = oval * std::cos(2 * th);
+      const double ut = -0.5 * oval * std::sin(2 * th) + 1.5 * oval * zeta / R * std::sin(2 * th);
+      const Eigen::Vector3d er(std::cos(th), std::sin(th), 0), et(-std::sin(th), std::cos(th), 0);
+      x[i] = X[i] + expansion * Eigen::Vector3d(X[i].x(), X[i].y(), 0) + ur * er + ut * et;
+    }
+    sim.solid->set_positions(x);
+  };
+  const double zone = 2 * sim.setup.support.a_z_m;  // away from the ends' incomplete supports
+  auto interior = [&](std::size_t i) { return X[i].z() > zone && X[i].z() < 0.04 - zone; };
+
+  configure(e, 0);
+  double membrane = 0, worst_a = 0;
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    if (!interior(i)) continue;
+    membrane = hoop(sim.solid->cauchy_stress(i), X[i]);
+    worst_a = std::max(worst_a, (sim.solid->criterion_stress(i) - sim.solid->cauchy_stress(i)).norm());
+  }
+  ASSERT_GT(membrane, 1e8);                                                       // 2(λ+μ)e ≈ 1.5e8 Pa
+  EXPECT_LT(worst_a, 1e-6 * membrane) << "the average changed a uniform stress";  // float kinematics tables
+
+  configure(0, c);
+  double surface = 0, averaged = 0;
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    if (!interior(i)) continue;
+    surface = std::max(surface, std::abs(hoop(sim.solid->cauchy_stress(i), X[i])));
+    averaged = std::max(averaged, std::abs(hoop(sim.solid->criterion_stress(i), X[i])));
+  }
+  const double lam_2mu = 69e9 * (1 - 0.33) / ((1 + 0.33) * (1 - 2 * 0.33));
+  const double h_layer = sim.c().tube.wall_thickness_m / 3;
+  EXPECT_NEAR(surface, lam_2mu * 3 * c * h_layer / (R * (R + h_layer)), 0.15 * surface)
+      << "the particle stress is not the bending stress of the ovalisation";
+  EXPECT_LT(averaged, 0.05 * surface) << "the through-thickness average kept the bending stress";
+
+  configure(e, c);
+  double worst_c = 0;
+  for (std::size_t i = 0; i < X.size(); ++i)
+    if (interior(i))
+      worst_c = std::max(worst_c, std::abs(hoop(sim.solid->criterion_stress(i), X[i]) - membrane));
+  EXPECT_LT(worst_c, 0.05 * surface) << "membrane plus bending: the average is not the membrane stress";
+  std::printf(
+      "membrane %.4g Pa (uniform: average - particle %.2e Pa); bending: surface %.4g Pa, averaged %.3g Pa; "
+      "both: average - membrane %.3g Pa\n",
+      membrane, worst_a, surface, averaged, worst_c);
 }

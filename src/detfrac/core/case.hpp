@@ -14,6 +14,8 @@ enum class TemperatureDependence { none, seed };
 enum class PathMode { uniaxial_stress, uniaxial_strain, simple_shear };
 enum class LoadSource { none, static_pressure, step, cj_tz, gas, table };
 enum class FractureCriterion { max_principal, plastic_strain };
+// Where the maximum-principal criterion reads the stress: at the particle, or averaged through the wall.
+enum class FractureStress { particle, through_thickness };
 enum class GasSolver { particles, finite_volume };
 enum class Reaction { cv_burn, arrhenius };
 enum class ProbeQuantity {
@@ -97,6 +99,7 @@ struct Case {
   struct {
     bool enabled;
     FractureCriterion criterion;
+    FractureStress stress;
     double threshold_factor;
     double critical_plastic_strain;
     double energy_J_m2;  // G_c of the cohesive law; 0: links break at once (the paper)

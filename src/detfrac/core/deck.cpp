@@ -326,6 +326,13 @@ std::vector<KeySpec> build_schema() {
                           "Link-breaking criterion: maximum principal stress (the paper's) or critical "
                           "equivalent plastic strain.",
                           [](Case& c, int v) { c.fracture.criterion = static_cast<FractureCriterion>(v); }));
+  s.push_back(enumeration(
+      "fracture.stress", {"particle", "through_thickness"}, "particle",
+      "Stress the maximum-principal criterion reads: the particle's own (the paper's), or the volume "
+      "average over the particle's column through the wall (the membrane stress: the bending of a bulging "
+      "flap, equal and opposite on the two faces, does not count; methods.md §2.7, docs/theory.md §6b). "
+      "Members separated from the particle by a broken link are left out of its average.",
+      [](Case& c, int v) { c.fracture.stress = static_cast<FractureStress>(v); }));
   s.push_back(real("fracture.threshold_factor", "3.0", positive(),
                    "Maximum-principal threshold in multiples of `material.yield_stress` (paper: 3).",
                    [](Case& c, double v) { c.fracture.threshold_factor = v; }));

@@ -61,6 +61,23 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
     dilatational_m_s_ = std::sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu) * c.material.density_kg_m3));
   }
   h_r_m_ = tube.lattice.dr_m;
+  {
+    const auto n_cols =
+        static_cast<std::size_t>(tube.lattice.n_theta) * static_cast<std::size_t>(tube.lattice.n_z);
+    column_of_.resize(n);
+    column_offset_.assign(n_cols + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      column_of_[i] = tube.i_z[i] * tube.lattice.n_theta + tube.i_theta[i];
+      ++column_offset_[static_cast<std::size_t>(column_of_[i]) + 1];
+    }
+    for (std::size_t k = 0; k < n_cols; ++k) column_offset_[k + 1] += column_offset_[k];
+    column_member_.resize(n);
+    std::vector<std::int32_t> fill(column_offset_.begin(), column_offset_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      column_member_[static_cast<std::size_t>(fill[static_cast<std::size_t>(column_of_[i])]++)] =
+          static_cast<std::int32_t>(i);
+    column_screen_.assign(n_cols, 0);
+  }
   h_theta_m_ = c.tube.mean_radius_m() * tube.lattice.dtheta_rad;
   h_z_m_ = tube.lattice.dz_m;
 
@@ -127,6 +144,34 @@ double Solid::mass_kg() const {
 Eigen::Matrix3d Solid::cauchy_stress(std::size_t i) const {
   const double J = F_[i].determinant();
   return P_[i] * F_[i].transpose() / J;
+}
+
+Eigen::Matrix3d Solid::criterion_stress(std::size_t i) const {
+  if (case_.fracture.stress == FractureStress::particle) return cauchy_stress(i);
+  // The membrane stress of the wall at i's site: the volume average over the column through the thickness.
+  // A bulging flap bends; its bending stress is equal and opposite on the two faces and averages out, while
+  // the hoop and axial membrane stress that drives a through-crack in a thin wall (and the whole stress of
+  // the notch ligament, a column of one particle) is kept. A member cut off from i (broken link, or cut
+  // loose) belongs to another piece of wall and is left out.
+  const auto col = static_cast<std::size_t>(column_of_[i]);
+  const auto& off = nbrs_.offset;
+  const auto& idx = nbrs_.index;
+  Eigen::Matrix3d sum = volume_[i] * cauchy_stress(i);
+  double vol = volume_[i];
+  for (auto m = column_offset_[col]; m < column_offset_[col + 1]; ++m) {
+    const auto j = static_cast<std::size_t>(column_member_[static_cast<std::size_t>(m)]);
+    if (j == i || (screen_[j] == 2)) continue;
+    bool linked = false;
+    for (auto k = off[i]; k < off[i + 1]; ++k)
+      if (static_cast<std::size_t>(idx[static_cast<std::size_t>(k)]) == j) {
+        linked = breaker_->alive()[static_cast<std::size_t>(k)] != 0;
+        break;
+      }
+    if (!linked) continue;
+    sum += volume_[j] * cauchy_stress(j);
+    vol += volume_[j];
+  }
+  return sum / vol;
 }
 
 double Solid::effective_stress_Pa(std::size_t i) const {
@@ -437,6 +482,15 @@ void Solid::handle_fracture(PhaseTimers& timers) {
     auto s = timers.scope("fracture");
     // Candidates and their measure (σ1, or ε̄ for the plastic-strain criterion).
     candidates_.clear();
+    // The column average never exceeds the largest member's σ1 (λ_max is convex), so a column none of whose
+    // members passed the local screen cannot pass either.
+    const bool averaged = case_.fracture.stress == FractureStress::through_thickness &&
+                          criterion_ == FractureCriterion::max_principal;
+    if (averaged) {
+      std::fill(column_screen_.begin(), column_screen_.end(), 0);
+      for (std::size_t i = 0; i < n; ++i)
+        if (screen_[i] == 1) column_screen_[static_cast<std::size_t>(column_of_[i])] = 1;
+    }
     for (std::size_t i = 0; i < n; ++i) {
       if (screen_[i] == 2) {
         breaker_->cut_loose(i, t_);
@@ -445,13 +499,15 @@ void Solid::handle_fracture(PhaseTimers& timers) {
       }
       if (breaker_->cracked(i)) continue;
       constexpr double never = std::numeric_limits<double>::infinity();
-      if ((criterion_ == FractureCriterion::max_principal && !screen_[i]) ||
+      const bool screened =
+          averaged ? column_screen_[static_cast<std::size_t>(column_of_[i])] != 0 : screen_[i] != 0;
+      if ((criterion_ == FractureCriterion::max_principal && !screened) ||
           (criterion_ == FractureCriterion::plastic_strain && plastic_strain(i) < critical_plastic_strain_)) {
         over_since_s_[i] = never;
         continue;
       }
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-      eig.computeDirect(cauchy_stress(i));
+      eig.computeDirect(criterion_stress(i));
       const double s1 = eig.eigenvalues()(2);
       if (criterion_ == FractureCriterion::max_principal && s1 < fracture_threshold_Pa_) {
         over_since_s_[i] = never;

@@ -76,6 +76,9 @@ class Solid {
   const std::vector<Eigen::Matrix3d>& deformation_gradient() const { return F_; }
   // Cauchy stress σ = P Fᵀ / J at each particle.
   Eigen::Matrix3d cauchy_stress(std::size_t i) const;
+  // The Cauchy stress the fracture criterion reads at i (fracture.stress): its own, or the volume average
+  // over its column through the wall, over the members it still links to. Needs fracture attached.
+  Eigen::Matrix3d criterion_stress(std::size_t i) const;
   double mass_kg() const;
   // Material state at each particle: temperature (T0 for the elastic law), equivalent plastic strain and
   // effective (von Mises) Cauchy stress.
@@ -193,6 +196,10 @@ class Solid {
   double screen_Pa_ = -1;  // < 0: no screening in the kinematics loop
   double rayleigh_m_s_ = 0, dilatational_m_s_ = 0, spacing_m_ = 0;
   std::vector<std::uint8_t> screen_;  // per particle: the criterion may hold
+  // Columns through the wall (fracture.stress = through_thickness): the particles of one lattice site
+  // (θ, z), all layers, as CSR; column_of_[i] is i's column.
+  std::vector<std::int32_t> column_of_, column_offset_, column_member_;
+  std::vector<std::uint8_t> column_screen_;  // a member passed the local screen this step
   struct Candidate {
     std::size_t i;
     double measure;
