@@ -15,6 +15,7 @@
 //    stress of a uniform expansion exactly and removes the bending stress of an inextensional ovalisation
 //    (Kirchhoff-Love kinematics: hoop strain 3cζ cos2θ/(R(R+ζ)), zero on the mid-surface, whose volume
 //    average over cell-centred layers vanishes identically);
+//  * a particle left with no basis (linked only to its own column) is cut loose in the step after its rebuild;
 //  * an intact tube pulled at one end severs in one circumferential crack where the reflected wave first
 //    passes the threshold, and nowhere else.
 #include <gtest/gtest.h>
@@ -433,4 +434,45 @@ TEST(Fracture, ThroughThicknessStressKeepsMembraneAndDropsBending) {
       "membrane %.4g Pa (uniform: average - particle %.2e Pa); bending: surface %.4g Pa, averaged %.3g Pa; "
       "both: average - membrane %.3g Pa\n",
       membrane, worst_a, surface, averaged, worst_c);
+}
+
+// A particle whose remaining links cannot carry any basis is a fragment: with every neighbour of a mid-wall
+// particle K outside its own column cut loose, K is linked only to the particles of its column (collinear
+// with it: no basis), yet those links keep it in their rows. The next step's rebuild marks it, the step after
+// cuts it loose (damage 1), and the run stays finite.
+TEST(Fracture, ParticleLeftWithoutBasisIsCutLoose) {
+  Sim sim({"tube.length=\"40 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false",
+           "particles.spacing=\"1.5 mm\"", "time.end=\"1 s\"", "fracture.enabled=true",
+           "fracture.threshold_factor=100", "probe=[]"});
+  std::vector<Eigen::Vector3d> x = sim.solid->reference();
+  for (auto& xi : x) xi.z() *= 1.002;
+  sim.solid->set_positions(x);
+  const auto& X = sim.setup.tube.position_m;
+  std::size_t K = 0;
+  double best = 1e9;
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    const double d =
+        std::abs(X[i].z() - 0.02) + std::abs(X[i].y()) + std::abs(std::hypot(X[i].x(), X[i].y()) - 0.0202);
+    if (d < best) best = d, K = i;
+  }
+  // Every neighbour of K outside its column is cut loose; K keeps only its links to its column.
+  auto& br = *sim.breaker;
+  const auto& nb = sim.setup.neighbours;
+  const auto& tube = sim.setup.tube;
+  for (auto e = nb.offset[K]; e < nb.offset[K + 1]; ++e) {
+    const auto j = static_cast<std::size_t>(nb.index[static_cast<std::size_t>(e)]);
+    if (tube.i_theta[j] != tube.i_theta[K] || tube.i_z[j] != tube.i_z[K]) br.cut_loose(j, 0.0);
+  }
+  sim.solid->step(sim.timers);  // rebuilds K's row
+  ASSERT_EQ(sim.setup.shapes.basis_terms[K], 0) << "premise: K has no basis left";
+  const double damage_before = br.damage(K);
+  ASSERT_LT(damage_before, 1.0) << "premise: K still has links (to its column)";
+  sim.solid->step(sim.timers);
+  EXPECT_EQ(br.damage(K), 1.0) << "a particle without a basis was not cut loose";
+  for (int k = 0; k < 50; ++k) sim.solid->step(sim.timers);
+  bool finite = true;
+  for (const auto& v : sim.solid->velocity()) finite = finite && v.allFinite();
+  EXPECT_TRUE(finite);
+  std::printf("particle without a basis: damage %.3f after the rebuild, %.3f a step later\n", damage_before,
+              br.damage(K));
 }
