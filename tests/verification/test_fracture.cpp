@@ -15,7 +15,8 @@
 //    stress of a uniform expansion exactly and removes the bending stress of an inextensional ovalisation
 //    (Kirchhoff-Love kinematics: hoop strain 3cζ cos2θ/(R(R+ζ)), zero on the mid-surface, whose volume
 //    average over cell-centred layers vanishes identically);
-//  * a particle left with no basis (linked only to its own column) is cut loose in the step after its rebuild;
+//  * a particle left with no basis (linked only to its own column) is cut loose in the step after its
+//    rebuild;
 //  * an intact tube pulled at one end severs in one circumferential crack where the reflected wave first
 //    passes the threshold, and nowhere else.
 #include <gtest/gtest.h>
@@ -165,17 +166,26 @@ TEST(Fracture, ThresholdAboveThePeakBreaksNothing) {
               static_cast<long long>(sim.breaker->broken_links()));
 }
 
-TEST(Fracture, OneDiscBreaksCrossingLinksAndKeepsReproduction) {
-  Sim sim({"tube.length=\"40 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false",
-           "particles.spacing=\"1.5 mm\"", "time.end=\"1 s\"", "fracture.enabled=true",
-           "fracture.threshold_factor=100", "probe=[]"});
+namespace {
+// A 40 mm clamped tube, fracture on but a threshold no stress reaches (the tests place discs themselves),
+// stretched axially by 0.2 % so that breaking links releases force.
+const std::vector<std::string> kStretchedTube = {"tube.length=\"40 mm\"",
+                                                 "tube.ends=\"clamped\"",
+                                                 "notch.enabled=false",
+                                                 "particles.spacing=\"1.5 mm\"",
+                                                 "time.end=\"1 s\"",
+                                                 "fracture.enabled=true",
+                                                 "fracture.threshold_factor=100",
+                                                 "probe=[]"};
+
+void stretch_axially(Sim& sim) {
   std::vector<Eigen::Vector3d> x = sim.solid->reference();
   for (auto& xi : x) xi.z() *= 1.002;
   sim.solid->set_positions(x);
-  const auto& X = sim.setup.tube.position_m;
-  const auto& nb = sim.setup.neighbours;
-  const auto& sh = sim.setup.shapes;
-  // The mid-wall particle nearest (z = 20 mm, θ = 0), cracked with a tilted normal (no lattice symmetry).
+}
+
+// The mid-wall particle nearest (z = 20 mm, θ = 0).
+std::size_t mid_wall_particle(const std::vector<Eigen::Vector3d>& X) {
   std::size_t K = 0;
   double best = 1e9;
   for (std::size_t i = 0; i < X.size(); ++i) {
@@ -183,6 +193,18 @@ TEST(Fracture, OneDiscBreaksCrossingLinksAndKeepsReproduction) {
         std::abs(X[i].z() - 0.02) + std::abs(X[i].y()) + std::abs(std::hypot(X[i].x(), X[i].y()) - 0.0202);
     if (d < best) best = d, K = i;
   }
+  return K;
+}
+}  // namespace
+
+TEST(Fracture, OneDiscBreaksCrossingLinksAndKeepsReproduction) {
+  Sim sim(kStretchedTube);
+  stretch_axially(sim);
+  const auto& X = sim.setup.tube.position_m;
+  const auto& nb = sim.setup.neighbours;
+  const auto& sh = sim.setup.shapes;
+  // Cracked with a tilted normal (no lattice symmetry).
+  const std::size_t K = mid_wall_particle(X);
   const Eigen::Vector3d normal = Eigen::Vector3d(0.1, 0.2, 1.0).normalized();
   auto& br = *sim.breaker;
   const int n_broken = br.crack(K, normal, 0.0);
@@ -441,20 +463,10 @@ TEST(Fracture, ThroughThicknessStressKeepsMembraneAndDropsBending) {
 // with it: no basis), yet those links keep it in their rows. The next step's rebuild marks it, the step after
 // cuts it loose (damage 1), and the run stays finite.
 TEST(Fracture, ParticleLeftWithoutBasisIsCutLoose) {
-  Sim sim({"tube.length=\"40 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false",
-           "particles.spacing=\"1.5 mm\"", "time.end=\"1 s\"", "fracture.enabled=true",
-           "fracture.threshold_factor=100", "probe=[]"});
-  std::vector<Eigen::Vector3d> x = sim.solid->reference();
-  for (auto& xi : x) xi.z() *= 1.002;
-  sim.solid->set_positions(x);
+  Sim sim(kStretchedTube);
+  stretch_axially(sim);
   const auto& X = sim.setup.tube.position_m;
-  std::size_t K = 0;
-  double best = 1e9;
-  for (std::size_t i = 0; i < X.size(); ++i) {
-    const double d =
-        std::abs(X[i].z() - 0.02) + std::abs(X[i].y()) + std::abs(std::hypot(X[i].x(), X[i].y()) - 0.0202);
-    if (d < best) best = d, K = i;
-  }
+  const std::size_t K = mid_wall_particle(X);
   // Every neighbour of K outside its column is cut loose; K keeps only its links to its column.
   auto& br = *sim.breaker;
   const auto& nb = sim.setup.neighbours;
