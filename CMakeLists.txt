@@ -28,6 +28,10 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)
+# Checkpoint files (io/checkpoint.*): the serial HDF5 C library, through its pkg-config file (FindHDF5 needs
+# the C language enabled).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 
 add_library(detfrac_warnings INTERFACE)
 target_compile_options(detfrac_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${DETFRAC_WERROR}>:-Werror>)

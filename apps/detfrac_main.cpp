@@ -41,6 +41,10 @@ int dispatch(int argc, char** argv) {
   run->add_option("--set", sets, "Override a deck key: key.path=value (TOML value, or a bare string)")
       ->take_all();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  bool restart = false;
+  run->add_flag("--restart", restart,
+                "Continue the run in the output folder from its checkpoint.h5 (same deck; time.end and "
+                "output.checkpoint_every may change)");
 
   auto* check = app.add_subcommand(
       "check", "Validate a case and print the resolved deck and derived figures; writes nothing");
@@ -114,6 +118,7 @@ int dispatch(int argc, char** argv) {
   opt.out_dir = out_dir.empty() ? std::filesystem::path("out") / loaded.value.meta.name
                                 : std::filesystem::path(out_dir);
   opt.threads = omp_get_max_threads();
+  opt.restart = restart;
   return run::run_case(loaded.value, loaded.resolved_toml, opt);
 }
 

@@ -11,4 +11,5 @@ target_include_directories(detfrac_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(detfrac_lib PRIVATE DETFRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(detfrac_lib
   PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog OpenMP::OpenMP_CXX
-  PRIVATE tomlplusplus::tomlplusplus nanoflann::nanoflann nlohmann_json::nlohmann_json detfrac_warnings)
+  PRIVATE tomlplusplus::tomlplusplus nanoflann::nanoflann nlohmann_json::nlohmann_json PkgConfig::HDF5
+          detfrac_warnings)

@@ -488,3 +488,60 @@ TEST(Fracture, ParticleLeftWithoutBasisIsCutLoose) {
   std::printf("particle without a basis: damage %.3f after the rebuild, %.3f a step later\n", damage_before,
               br.damage(K));
 }
+
+// Selective mass scaling (time.max_step_reduction): cracks leave the particles beside them with steeper,
+// one-sided shape functions, which raises ω_max of M⁻¹K; worst is a one-spacing sliver between two parallel
+// cracks, as the Chao runs make where cracks branch. Measured by power iteration (Solid::critical_time_step,
+// an estimate independent of the Gershgorin bounds the scaling uses): without mass scaling the critical step
+// of the cracked tube falls well below the intact one (and the step the solver takes, shortened by the
+// largest gradient growth, is below it); with the step held at the intact one (reduction 1) or shortened by
+// 1.5 only, the step the solver then takes stays stable (critical step above it, within the
+// 5 % of the power iteration's convergence), and the mass added is a fraction of the mass of the particles
+// that lost links, smaller the more the step may shrink.
+TEST(Fracture, MassScalingKeepsTheStepStableAfterCracking) {
+  struct Outcome {
+    double critical_ratio, step_ratio, added_kg, damaged_kg;
+  };
+  auto after_crack = [](const char* max_reduction) {
+    std::vector<std::string> sets = kStretchedTube;
+    sets.push_back(std::string("time.max_step_reduction=") + max_reduction);
+    Sim sim(sets);
+    stretch_axially(sim);
+    const double intact = sim.solid->critical_time_step();
+    const double dt_base = sim.solid->time_step_s();
+    const auto& X = sim.setup.tube.position_m;
+    const std::size_t K = mid_wall_particle(X);
+    const auto& tube = sim.setup.tube;
+    // Two tilted ring cracks through K's lattice row and the next, over a quarter of the circumference,
+    // every layer: the row between them is a sliver.
+    const Eigen::Vector3d normal = Eigen::Vector3d(0.0, 0.3, 1.0).normalized();
+    for (std::size_t i = 0; i < X.size(); ++i)
+      if ((tube.i_z[i] == tube.i_z[K] || tube.i_z[i] == tube.i_z[K] + 1) &&
+          std::abs(std::atan2(X[i].y(), X[i].x())) < std::numbers::pi / 4)
+        sim.breaker->crack(i, normal, 0.0);
+    sim.solid->step(sim.timers);  // rebuilds the rows
+    double damaged_kg = 0;
+    for (std::size_t i = 0; i < X.size(); ++i)
+      if (sim.breaker->damage(i) > 0) damaged_kg += sim.c().material.density_kg_m3 * tube.volume_m3[i];
+    return Outcome{sim.solid->critical_time_step() / intact, sim.solid->time_step_s() / dt_base,
+                   sim.solid->added_mass_kg(), damaged_kg};
+  };
+  const Outcome free = after_crack("1e9"), held = after_crack("1"), part = after_crack("1.5");
+  EXPECT_LT(free.critical_ratio, 0.8) << "premise: the cracks stiffen the particles beside them";
+  EXPECT_EQ(held.step_ratio, 1.0);
+  EXPECT_GT(held.critical_ratio, 0.95)
+      << "mass scaling left the cracked tube stiffer than the intact step allows";
+  EXPECT_NEAR(part.step_ratio, 1 / 1.5, 1e-12) << "premise: the sliver asks for a shorter step than 1/1.5";
+  EXPECT_LT(free.step_ratio, free.critical_ratio) << "the step shortened by the largest growth is unstable";
+  EXPECT_LT(free.critical_ratio, part.step_ratio) << "premise: the step 1/1.5 is unstable without mass";
+  EXPECT_GT(part.critical_ratio, 0.95 * part.step_ratio) << "the step shortened by 1.5 is unstable";
+  EXPECT_LT(held.added_kg, 0.5 * held.damaged_kg)
+      << "mass scaling added more than half the cracked particles' mass";
+  EXPECT_LT(part.added_kg, 0.5 * held.added_kg) << "a step shortened by 1.5 should need far less added mass";
+  std::printf(
+      "critical step after two parallel ring cracks / intact: %.3f without mass scaling (step %.3f of "
+      "the intact); %.3f with the intact step held (added mass %.3g %% of the particles that lost links); "
+      "%.3f with the step shortened by 1.5 (added %.3g %%)\n",
+      free.critical_ratio, free.step_ratio, held.critical_ratio, 100 * held.added_kg / held.damaged_kg,
+      part.critical_ratio, 100 * part.added_kg / part.damaged_kg);
+}

@@ -94,6 +94,7 @@ struct Case {
 
   struct {
     double end_s, safety, damping_1_s;
+    double max_step_reduction;  // after fracture; beyond it, selective mass scaling (Solid)
   } time{};
 
   struct {
@@ -119,6 +120,7 @@ struct Case {
 
   struct {
     double interval_s;
+    double checkpoint_every_s;  // wall-clock time between checkpoint files (0: only at the end or a stop)
     std::vector<std::string> fields;
   } output{};
 

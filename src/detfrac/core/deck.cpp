@@ -319,6 +319,15 @@ std::vector<KeySpec> build_schema() {
       quantity("time.damping", rate(), "\"0 1/s\"", non_negative(),
                "Mass-proportional damping coefficient (f = -damping m v), for reaching static states.",
                [](Case& c, double v) { c.time.damping_1_s = v; }));
+  s.push_back(real(
+      "time.max_step_reduction", "1", closed(1.0, 1e9),
+      "With fracture, rebuilt rows stiffen the particles beside a crack (steeper one-sided shape functions, "
+      "continuity corrections). The step shrinks with that stiffening by at most this factor; particles "
+      "stiffer still get mass instead (selective mass scaling: each keeps the stiffness-to-mass bound the "
+      "step "
+      "allows, docs/theory.md), reported as `solid.added_mass_kg` in summary.json. 1: the intact step "
+      "throughout; 1e9: no mass scaling (the step shrinks by the largest growth).",
+      [](Case& c, double v) { c.time.max_step_reduction = v; }));
   // [fracture]
   s.push_back(boolean("fracture.enabled", "false", "Break links between particles (issue 6).",
                       [](Case& c, bool v) { c.fracture.enabled = v; }));
@@ -427,6 +436,14 @@ std::vector<KeySpec> build_schema() {
   s.push_back(quantity("output.interval", time(), "\"10 us\"", positive(),
                        "Simulated time between particle snapshots (VTU).",
                        [](Case& c, double v) { c.output.interval_s = v; }));
+  s.push_back(quantity(
+      "output.checkpoint_every", time(), "\"20 min\"", non_negative(),
+      "Wall-clock time between checkpoints (`checkpoint.h5` in the output folder, replaced each time); one "
+      "is "
+      "also written at the end of the run and when it is stopped by SIGINT or SIGTERM. `detfrac run CASE "
+      "--out DIR --restart` continues from it (a later `time.end` extends a finished run). \"0 s\": only at "
+      "the end and on a stop.",
+      [](Case& c, double v) { c.output.checkpoint_every_s = v; }));
   {
     KeySpec k;
     k.path = "output.fields";

@@ -60,4 +60,57 @@ double CohesiveZones::dissipated_J() const {
   return e;
 }
 
+void CohesiveZones::save_state(StateArchive& a) const {
+  std::vector<std::int64_t> offset{0}, particle, links;
+  std::vector<Eigen::Vector3d> force, x0;
+  std::vector<double> scalars;
+  for (const auto& t : ties_) {
+    particle.insert(particle.end(), t.particle.begin(), t.particle.end());
+    force.insert(force.end(), t.force_N.begin(), t.force_N.end());
+    x0.insert(x0.end(), t.x0_m.begin(), t.x0_m.end());
+    offset.push_back(static_cast<std::int64_t>(particle.size()));
+    scalars.insert(scalars.end(), {t.norm_N, t.q_critical_m, t.q_max_m, t.area_m2});
+    links.insert(links.end(), {t.link_begin, t.link_end, t.open ? 1 : 0});
+  }
+  a.put("cohesive.tie_offset", std::move(offset));
+  a.put("cohesive.particle", std::move(particle));
+  a.put_eigen("cohesive.force", force);
+  a.put_eigen("cohesive.x0", x0);
+  a.put("cohesive.tie_norm_qc_qmax_area", std::move(scalars), 4);
+  a.put("cohesive.tie_links_open", std::move(links), 3);
+  a.put_int("cohesive.opened", static_cast<std::int64_t>(opened_));
+}
+
+void CohesiveZones::restore_state(const StateArchive& a) {
+  const auto& offset = a.get<std::int64_t>("cohesive.tie_offset");
+  const std::size_t T = offset.size() - 1;
+  const auto& particle = a.get<std::int64_t>("cohesive.particle");
+  std::vector<Eigen::Vector3d> force, x0;
+  a.get_eigen("cohesive.force", force, particle.size());
+  a.get_eigen("cohesive.x0", x0, particle.size());
+  const auto& scalars = a.get<double>("cohesive.tie_norm_qc_qmax_area", 4, T);
+  const auto& links = a.get<std::int64_t>("cohesive.tie_links_open", 3, T);
+  ties_.clear();
+  active_.clear();
+  for (std::size_t d = 0; d < T; ++d) {
+    CohesiveTie t;
+    for (auto k = offset[d]; k < offset[d + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      t.particle.push_back(static_cast<std::int32_t>(particle[uk]));
+      t.force_N.push_back(force[uk]);
+      t.x0_m.push_back(x0[uk]);
+    }
+    t.norm_N = scalars[4 * d];
+    t.q_critical_m = scalars[4 * d + 1];
+    t.q_max_m = scalars[4 * d + 2];
+    t.area_m2 = scalars[4 * d + 3];
+    t.link_begin = links[3 * d];
+    t.link_end = links[3 * d + 1];
+    t.open = links[3 * d + 2] != 0;
+    if (!t.open) active_.push_back(d);
+    ties_.push_back(std::move(t));
+  }
+  opened_ = static_cast<std::size_t>(a.get_int("cohesive.opened"));
+}
+
 }  // namespace detfrac::fracture

@@ -21,6 +21,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "detfrac/core/state_archive.hpp"
+
 namespace detfrac::fracture {
 
 struct CohesiveTie {
@@ -55,6 +57,10 @@ class CohesiveZones {
   // and returns energy; it is not counted here).
   double dissipated_J() const;
   const std::vector<CohesiveTie>& ties() const { return ties_; }
+
+  // Checkpoint/restart, under "cohesive.*".
+  void save_state(StateArchive& a) const;
+  void restore_state(const StateArchive& a);
 
  private:
   double energy_J_m2_;

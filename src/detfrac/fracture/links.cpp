@@ -6,6 +6,7 @@
 #include <map>
 #include <numbers>
 #include <numeric>
+#include <stdexcept>
 
 namespace detfrac::fracture {
 
@@ -292,6 +293,93 @@ std::vector<Crack> LinkBreaker::cracks() const {
     out.push_back(c);
   }
   return out;
+}
+
+void LinkBreaker::save_state(StateArchive& a) const {
+  if (!pending_.empty()) throw std::logic_error("LinkBreaker::save_state with a rebuild pending");
+  const std::size_t n = nbrs_.rows();
+  a.put("fracture.alive", alive_);
+  a.put("fracture.cracked", cracked_);
+  a.put("fracture.broken_count", std::vector<std::int64_t>(broken_count_.begin(), broken_count_.end()));
+  std::vector<std::int64_t> ab;
+  std::vector<double> link;
+  ab.reserve(2 * broken_.size());
+  link.reserve(5 * broken_.size());
+  for (const auto& l : broken_) {
+    ab.insert(ab.end(), {l.a, l.b});
+    link.insert(link.end(), {l.time_s, l.midpoint_m.x(), l.midpoint_m.y(), l.midpoint_m.z(), l.separated_s});
+  }
+  a.put("fracture.broken_ab", std::move(ab), 2);
+  a.put("fracture.broken_t_mid_sep", std::move(link), 5);
+  a.put("fracture.crack_time", crack_time_);
+  a.put_eigen("fracture.normal", normal_);
+  a.put("fracture.counts", std::vector<std::int64_t>{separated_, rebuilt_total_, free_particles_});
+  a.put_scalar("fracture.gradient_growth", gradient_growth_);
+  // Every row that lost a link was rebuilt (break_entry marks both ends); the others are the intact table.
+  std::vector<std::int64_t> rows;
+  std::vector<double> N;
+  std::vector<Eigen::Vector3d> dN;
+  std::vector<std::uint8_t> terms;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (broken_count_[i] == 0) continue;
+    rows.push_back(static_cast<std::int64_t>(i));
+    terms.push_back(shapes_.basis_terms[i]);
+    for (auto k = nbrs_.offset[i]; k < nbrs_.offset[i + 1]; ++k) {
+      N.push_back(shapes_.N[static_cast<std::size_t>(k)]);
+      dN.push_back(shapes_.dN[static_cast<std::size_t>(k)]);
+    }
+  }
+  a.put("fracture.rows", std::move(rows));
+  a.put("fracture.row_basis_terms", std::move(terms));
+  a.put("fracture.row_N", std::move(N));
+  a.put_eigen("fracture.row_dN", dN);
+}
+
+void LinkBreaker::restore_state(const StateArchive& a) {
+  const std::size_t n = nbrs_.rows();
+  alive_ = a.get<std::uint8_t>("fracture.alive", 1, nbrs_.index.size());
+  cracked_ = a.get<std::uint8_t>("fracture.cracked", 1, n);
+  const auto& bc = a.get<std::int64_t>("fracture.broken_count", 1, n);
+  broken_count_.assign(bc.begin(), bc.end());
+  const auto& ab = a.get<std::int64_t>("fracture.broken_ab", 2);
+  const auto& link = a.get<double>("fracture.broken_t_mid_sep", 5, ab.size() / 2);
+  broken_.clear();
+  for (std::size_t m = 0; m < ab.size() / 2; ++m)
+    broken_.push_back({static_cast<std::int32_t>(ab[2 * m]), static_cast<std::int32_t>(ab[2 * m + 1]),
+                       link[5 * m], Eigen::Vector3d(link[5 * m + 1], link[5 * m + 2], link[5 * m + 3]),
+                       link[5 * m + 4]});
+  crack_time_ = a.get<double>("fracture.crack_time", 1, n);
+  a.get_eigen("fracture.normal", normal_, n);
+  const auto& counts = a.get<std::int64_t>("fracture.counts", 1, 3);
+  separated_ = counts[0];
+  rebuilt_total_ = counts[1];
+  free_particles_ = counts[2];
+  gradient_growth_ = a.get_scalar("fracture.gradient_growth");
+  const auto& rows = a.get<std::int64_t>("fracture.rows");
+  const auto& terms = a.get<std::uint8_t>("fracture.row_basis_terms", 1, rows.size());
+  const auto& N = a.get<double>("fracture.row_N");
+  std::vector<Eigen::Vector3d> dN;
+  a.get_eigen("fracture.row_dN", dN, N.size());
+  std::size_t e = 0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const auto i = static_cast<std::size_t>(rows[r]);
+    if (i >= n || broken_count_[i] == 0)
+      throw std::runtime_error("checkpoint: rebuilt rows do not match the links");
+    shapes_.basis_terms[i] = terms[r];
+    for (auto k = nbrs_.offset[i]; k < nbrs_.offset[i + 1]; ++k, ++e) {
+      if (e >= N.size()) throw std::runtime_error("checkpoint: fewer shape-function entries than rows");
+      const auto uk = static_cast<std::size_t>(k);
+      shapes_.N[uk] = N[e];
+      shapes_.dN[uk] = dN[e];
+      const auto kt = static_cast<std::size_t>(shapes_.transpose[uk]);
+      shapes_.N_t[kt] = N[e];
+      shapes_.dN_t[kt] = dN[e];
+    }
+  }
+  if (e != N.size()) throw std::runtime_error("checkpoint: more shape-function entries than rows");
+  std::fill(dirty_.begin(), dirty_.end(), 0);
+  pending_.clear();
+  rebuilt_.clear();
 }
 
 }  // namespace detfrac::fracture

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "detfrac/core/case.hpp"
+#include "detfrac/core/state_archive.hpp"
 #include "detfrac/meshfree/mls.hpp"
 #include "detfrac/meshfree/neighbours.hpp"
 
@@ -105,6 +106,11 @@ class LinkBreaker {
   // `end_b`.
   bool severed(const std::vector<std::int32_t>& end_a, const std::vector<std::int32_t>& end_b) const;
   std::vector<Crack> cracks() const;  // of separated links, with their separation times
+
+  // Checkpoint/restart: the links, cracks and every rebuilt row of the shape table, under "fracture.*".
+  // Call between steps (no rebuild pending); restore into a breaker built on the intact table.
+  void save_state(StateArchive& a) const;
+  void restore_state(const StateArchive& a);
 
  private:
   const std::vector<Eigen::Vector3d>& X_;

@@ -15,6 +15,9 @@ class CsvTable {
   std::size_t rows() const { return data_.size() / std::max<std::size_t>(1, columns_.size()); }
   const std::vector<std::string>& columns() const { return columns_; }
   void write(const std::filesystem::path& path) const;
+  // The rows, row by row (checkpoint/restart).
+  const std::vector<double>& data() const { return data_; }
+  void set_data(std::vector<double> rows) { data_ = std::move(rows); }
 
  private:
   std::vector<std::string> columns_;

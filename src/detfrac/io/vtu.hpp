@@ -29,6 +29,9 @@ class PvdSeries {
   // Records a snapshot (file name relative to the .pvd) and rewrites the index, so the series can be
   // opened while a long run is still going.
   void add(double time_s, const std::string& file_name);
+  // The snapshots so far (checkpoint/restart); restore() does not rewrite the index.
+  const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
+  void restore(std::vector<std::pair<double, std::string>> entries) { entries_ = std::move(entries); }
 
  private:
   std::filesystem::path path_;

@@ -6,14 +6,17 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
 #include <ostream>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 
 #include "detfrac/core/deck.hpp"
@@ -22,6 +25,7 @@
 #include "detfrac/core/version.hpp"
 #include "detfrac/gas/stage.hpp"
 #include "detfrac/io/atomic_file.hpp"
+#include "detfrac/io/checkpoint.hpp"
 #include "detfrac/io/csv.hpp"
 #include "detfrac/io/vtu.hpp"
 #include "detfrac/load/wall_pressure.hpp"
@@ -302,6 +306,28 @@ void add_fracture_summary(const Case& c, const FractureModel& f, const solid::So
   }
 }
 
+// SIGINT/SIGTERM during a run: the time loop stops at the end of the current step, writes a checkpoint and
+// every output, and returns kExitOther.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+}
+
+// The resolved deck without what a restart may change: the header comment (version, git hash), time.end and
+// output.checkpoint_every.
+std::string restart_identity(const std::string& resolved_toml) {
+  std::istringstream in(resolved_toml);
+  std::string line, section, out;
+  while (std::getline(in, line)) {
+    if (line.rfind('#', 0) == 0) continue;
+    if (line.rfind('[', 0) == 0) section = line;
+    if (section == "[time]" && line.rfind("end =", 0) == 0) continue;
+    if (section == "[output]" && line.rfind("checkpoint_every =", 0) == 0) continue;
+    out += line + "\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 int run_gas_only(const Case& c, const std::string& resolved_toml, const RunOptions& opt) {
@@ -351,13 +377,40 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   solid::Solid sol(c, s.tube, s.neighbours, s.shapes, *load);
   const FractureModel fracture = attach_fracture(c, s, sol);
   const solid::ProbeSet probes(c, s.tube.position_m, s.cyl, s.tube.volume_m3, s.support);
+  const fs::path checkpoint_path = opt.out_dir / "checkpoint.h5";
+  std::optional<StateArchive> restart;
+  if (opt.restart) {
+    try {
+      restart = io::read_checkpoint(checkpoint_path);
+    } catch (const std::exception& e) {
+      throw InputError(fmt::format("--restart: {} (run the case without --restart first)", e.what()));
+    }
+    if (restart_identity(restart->get_text("run.resolved_toml")) != restart_identity(resolved_toml))
+      throw InputError(
+          fmt::format("--restart: the deck differs from the one {} was written with (only time.end and "
+                      "output.checkpoint_every may change); compare with {}",
+                      checkpoint_path.string(), (opt.out_dir / "resolved.toml").string()));
+    const double t_restart = restart->get<double>("solid.times", 1, 5)[0];
+    if (t_restart >= c.time.end_s - 1e-12)
+      throw InputError(
+          fmt::format("--restart: {} is at t = {:.6g} s, not before time.end = {:.6g} s; raise "
+                      "time.end (--set time.end='\"...\"') to continue the run",
+                      checkpoint_path.string(), t_restart, c.time.end_s));
+  }
   double dt_crit = 0;
-  {
+  if (restart) {
+    dt_crit = restart->get_scalar("run.critical_dt_s");
+  } else {
     auto t = timers.scope("time step");
     dt_crit = sol.critical_time_step();
   }
   const double dt = c.time.safety * dt_crit;
   sol.set_time_step(dt);
+  if (restart) {
+    if (fracture.breaker) fracture.breaker->restore_state(*restart);
+    if (fracture.cohesive) fracture.cohesive->restore_state(*restart);
+    sol.restore_state(*restart);
+  }
   const auto total_steps = static_cast<std::int64_t>(std::ceil(c.time.end_s / dt - 1e-9));
   spdlog::info("load: {}", load->describe());
   spdlog::info(
@@ -367,11 +420,12 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   // Only now, with a valid deck and a working set-up, is anything written.
   fs::create_directories(opt.out_dir);
   io::write_text_file(opt.out_dir / "resolved.toml", resolved_toml);
-  if (gas_run) gas::write_gas_outputs(*gas_run, opt.out_dir);
+  if (gas_run && !restart) gas::write_gas_outputs(*gas_run, opt.out_dir);
 
   io::PvdSeries pvd(opt.out_dir / "particles.pvd");
   io::CsvTable history({"time_s", "kinetic_J", "strain_energy_J", "internal_work_J", "external_work_J",
-                        "damping_work_J", "fracture_J", "cohesive_J", "broken_links", "energy_error"});
+                        "damping_work_J", "fracture_J", "cohesive_J", "mass_scaling_J", "broken_links",
+                        "added_mass_kg", "energy_error"});
   std::vector<std::string> cols{"time_s"};
   for (const auto& name : probes.names()) cols.push_back(name);
   io::CsvTable probe_table(cols);
@@ -380,7 +434,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   std::vector<double> peak(probes.size(), -std::numeric_limits<double>::infinity());
   std::vector<double> peak_time(probes.size(), 0.0);
   double imbalance_max_J = 0;                   // energy_error_max = this / the largest energy of the run
-  std::vector<double> hist_row(10), row, vals;  // reused every step
+  std::vector<double> hist_row(12), row, vals;  // reused every step
   auto record = [&]() {
     auto t = timers.scope("output");
     const auto& e = sol.energies();
@@ -388,16 +442,9 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     const double err = e.scale_J > 0 ? e.balance_error() : 0.0;
     imbalance_max_J = std::max(imbalance_max_J, std::abs(e.imbalance_J()));
     const double broken = fracture.breaker ? static_cast<double>(fracture.breaker->separated_links()) : 0.0;
-    hist_row = {sol.time_s(),
-                e.kinetic_J,
-                e.strain_energy_J,
-                e.internal_work_J,
-                e.external_work_J,
-                e.damping_work_J,
-                e.fracture_J,
-                e.cohesive_J,
-                broken,
-                err};
+    hist_row = {sol.time_s(),      e.kinetic_J,      e.strain_energy_J,   e.internal_work_J,
+                e.external_work_J, e.damping_work_J, e.fracture_J,        e.cohesive_J,
+                e.mass_scaling_J,  broken,           sol.added_mass_kg(), err};
     history.add_row(hist_row);
     probes.values(sol, *load, vals);
     row.assign(1, sol.time_s());
@@ -415,11 +462,79 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     auto t = timers.scope("output");
     write_snapshot(c, s, sol, opt.out_dir, fmt::format("particles_{:05d}.vtu", frame++), pvd);
   };
-  record();
-  snapshot();
   double next_output = c.output.interval_s;
+  double wall_before_s = 0;  // of the runs this one continues
+  if (restart) {
+    const auto& a = *restart;
+    history.set_data(a.get<double>("run.history", history.columns().size()));
+    probe_table.set_data(a.get<double>("run.probes", probe_table.columns().size()));
+    peak = a.get<double>("run.peak", 1, probes.size());
+    peak_time = a.get<double>("run.peak_time", 1, probes.size());
+    const auto& sc = a.get<double>("run.scalars", 1, 3);
+    imbalance_max_J = sc[0];
+    next_output = sc[1];
+    wall_before_s = sc[2];
+    frame = static_cast<int>(a.get_int("run.frame"));
+    const auto& pvd_t = a.get<double>("run.pvd_times");
+    std::istringstream names(a.get_text("run.pvd_names"));
+    std::vector<std::pair<double, std::string>> entries;
+    for (double t : pvd_t) {
+      std::string name;
+      std::getline(names, name);
+      entries.emplace_back(t, name);
+    }
+    pvd.restore(std::move(entries));
+    std::istringstream tn(a.get_text("run.timer_names"));
+    const auto& ts = a.get<double>("run.timer_seconds");
+    std::string name;
+    for (std::size_t k = 0; k < ts.size() && std::getline(tn, name); ++k) timers.add(name, ts[k]);
+    spdlog::info("restart from {} at t = {:.6g} s, step {} (wall time so far {:.0f} s)",
+                 checkpoint_path.string(), sol.time_s(), sol.steps(), wall_before_s);
+  } else {
+    record();
+    snapshot();
+  }
+  auto wall_now_s = [&]() {
+    return wall_before_s +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  auto write_checkpoint = [&]() {
+    auto t = timers.scope("checkpoint");
+    StateArchive a;
+    a.put_text("run.resolved_toml", resolved_toml);
+    a.put_scalar("run.critical_dt_s", dt_crit);
+    a.put("run.history", history.data(), history.columns().size());
+    a.put("run.probes", probe_table.data(), probe_table.columns().size());
+    a.put("run.peak", peak);
+    a.put("run.peak_time", peak_time);
+    a.put("run.scalars", std::vector<double>{imbalance_max_J, next_output, wall_now_s()});
+    a.put_int("run.frame", frame);
+    std::vector<double> pvd_t;
+    std::string pvd_names, timer_names;
+    for (const auto& [t, name] : pvd.entries()) {
+      pvd_t.push_back(t);
+      pvd_names += name + "\n";
+    }
+    a.put("run.pvd_times", std::move(pvd_t));
+    a.put_text("run.pvd_names", pvd_names);
+    std::vector<double> timer_s;
+    for (const auto& name : timers.names()) {
+      timer_names += name + "\n";
+      timer_s.push_back(timers.seconds(name));
+    }
+    a.put_text("run.timer_names", timer_names);
+    a.put("run.timer_seconds", std::move(timer_s));
+    sol.save_state(a);
+    if (fracture.breaker) fracture.breaker->save_state(a);
+    if (fracture.cohesive) fracture.cohesive->save_state(a);
+    io::write_checkpoint(checkpoint_path, a);
+  };
   Progress progress(c.meta.name, c.time.end_s);
-  std::string failure;
+  std::string failure, stopped;
+  g_stop_signal = 0;
+  const auto old_int = std::signal(SIGINT, on_stop_signal);
+  const auto old_term = std::signal(SIGTERM, on_stop_signal);
+  auto last_checkpoint = std::chrono::steady_clock::now();
   try {
     // By time, not by step count: fracture may shorten the step (LinkBreaker::gradient_growth).
     const double t_stop = c.time.end_s - 1e-3 * dt;
@@ -431,19 +546,38 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
         next_output += c.output.interval_s;
       }
       progress.update(sol.time_s(), sol.steps());
+      if (g_stop_signal != 0) {
+        stopped = fmt::format("stopped by signal {} at t = {:.6g} s, step {}",
+                              static_cast<int>(g_stop_signal), sol.time_s(), sol.steps());
+        snapshot();
+        break;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (c.output.checkpoint_every_s > 0 &&
+          std::chrono::duration<double>(now - last_checkpoint).count() >= c.output.checkpoint_every_s) {
+        write_checkpoint();
+        last_checkpoint = now;
+        spdlog::info("checkpoint at t = {:.6g} s, step {}: {}", sol.time_s(), sol.steps(),
+                     checkpoint_path.string());
+      }
     }
   } catch (const NumericalError& e) {
     failure = e.what();
     sol.restore_last_good();
     write_snapshot(c, s, sol, opt.out_dir, fmt::format("particles_{:05d}.vtu", frame++), pvd);
   }
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
   progress.finish();
+  // A failed run keeps the checkpoint of its last good interval (restarting it would fail the same way);
+  // a finished or stopped one writes its final state, from which a longer time.end continues.
+  if (failure.empty()) write_checkpoint();
   history.write(opt.out_dir / "history.csv");
   probe_table.write(opt.out_dir / "probes.csv");
   if (fracture.breaker) write_crack_map(*fracture.breaker, opt.out_dir / "crack_map.csv");
 
   const double energy_error_max = sol.energies().scale_J > 0 ? imbalance_max_J / sol.energies().scale_J : 0.0;
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall_s = wall_now_s();
   double step_s = 0;
   for (const char* ph : {"kinematics+material", "forces", "load", "update"}) step_s += timers.seconds(ph);
   const double node_steps_per_s =
@@ -461,6 +595,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   j["threads"] = opt.threads;
   j["node_steps_per_s"] = node_steps_per_s;
   if (!failure.empty()) j["failed"] = failure;
+  if (!stopped.empty()) j["stopped"] = stopped;
+  if (restart) j["restarted"] = true;
   {
     double vsum = 0;
     for (double v : s.tube.volume_m3) vsum += v;
@@ -478,6 +614,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     auto& sj = j["solid"];
     sj["critical_dt_s"] = dt_crit;
     sj["mass_kg"] = sol.mass_kg();
+    sj["added_mass_kg"] = sol.added_mass_kg();  // time.max_step_reduction
+    sj["mass_scaled_particles"] = sol.mass_scaled_particles();
     sj["linear_fallbacks"] = s.shapes.linear_fallbacks;
     sj["energy_error_max"] = energy_error_max;
     sj["load"] = load->describe();
@@ -514,6 +652,10 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     spdlog::error("{}", failure);
     spdlog::error("the last good state was written as the last snapshot of particles.pvd");
     return kExitNumerical;
+  }
+  if (!stopped.empty()) {
+    spdlog::warn("{}; continue with: detfrac run <case> --out {} --restart", stopped, opt.out_dir.string());
+    return kExitOther;
   }
   return kExitOk;
 }

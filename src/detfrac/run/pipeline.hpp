@@ -47,6 +47,9 @@ void print_derived(const Case& c, const Setup& s, std::ostream& os);
 struct RunOptions {
   std::filesystem::path out_dir;
   int threads = 1;
+  // Continue from out_dir/checkpoint.h5 (the deck must match it except time.end and
+  // output.checkpoint_every).
+  bool restart = false;
 };
 
 // `detfrac run`: returns the exit code. The deck has been validated by the caller. With gas.only the

@@ -138,7 +138,7 @@ void Solid::refresh_hot_tables() {
 double Solid::mass_kg() const {
   double m = 0;
   for (double v : mass_) m += v;
-  return m;
+  return m - added_mass_kg_;
 }
 
 Eigen::Matrix3d Solid::cauchy_stress(std::size_t i) const {
@@ -405,6 +405,74 @@ void Solid::attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZo
       std::sqrt(case_.material.youngs_modulus_Pa / (2 * (1 + nu) * case_.material.density_kg_m3));
   rayleigh_m_s_ = c_s * (0.862 + 1.14 * nu) / (1 + nu);
   forces_current_ = false;
+  if (breaker) {
+    const std::size_t n = x_.size();
+    const double E = case_.material.youngs_modulus_Pa;
+    p_wave_modulus_Pa_ = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));
+    mass0_ = mass_;
+    row_grad_sum_.resize(n);
+    row_stab_sum_.resize(n);
+    row_stiffening_.assign(n, 1.0);
+    for (std::size_t i = 0; i < n; ++i) row_sums(i);
+    gersh0_.resize(n);
+    for (std::size_t j = 0; j < n; ++j) gersh0_[j] = gershgorin_row(j);
+    scale_stamp_.assign(n, 0);
+  }
+}
+
+void Solid::row_sums(std::size_t I) {
+  double g = 0, b = 0;
+  for (auto k = nbrs_.offset[I]; k < nbrs_.offset[I + 1]; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    g += shapes_.dN[uk].norm();
+    b += std::abs((static_cast<std::size_t>(nbrs_.index[uk]) == I ? 1.0 : 0.0) - shapes_.N[uk]);
+  }
+  row_grad_sum_[I] = g;
+  row_stab_sum_[I] = b;
+}
+
+double Solid::gershgorin_row(std::size_t J) const {
+  // Row J of the column layout: entry k holds N_J(X_I), ∇N_J(X_I) for I = index[k].
+  double G = 0;
+  for (auto k = nbrs_.offset[J]; k < nbrs_.offset[J + 1]; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const auto I = static_cast<std::size_t>(nbrs_.index[uk]);
+    const double delta = I == J ? 1.0 : 0.0;
+    G += volume_[I] * (p_wave_modulus_Pa_ * row_stiffening_[I] * shapes_.dN_t[uk].norm() * row_grad_sum_[I] +
+                       stab_c_ * std::abs(delta - shapes_.N_t[uk]) * row_stab_sum_[I]);
+  }
+  return G;
+}
+
+void Solid::scale_masses(const std::vector<std::size_t>& rows, double step_reduction) {
+  const double allowed = step_reduction * step_reduction;
+  for (auto I : rows) {
+    row_sums(I);
+    // δF = δF_kin Fc: the row's stiffness grows with the square of the correction's largest stretch.
+    const double s = corrected_.empty() || !corrected_[I]
+                         ? 1.0
+                         : Eigen::JacobiSVD<Eigen::Matrix3d>(Fc_[I]).singularValues()(0);
+    row_stiffening_[I] = s * s;
+  }
+  if (++scale_stamp_value_ == std::numeric_limits<std::int32_t>::max()) {
+    std::fill(scale_stamp_.begin(), scale_stamp_.end(), 0);
+    scale_stamp_value_ = 1;
+  }
+  for (auto I : rows)
+    for (auto k = nbrs_.offset[I]; k < nbrs_.offset[I + 1]; ++k) {
+      const auto J = static_cast<std::size_t>(nbrs_.index[static_cast<std::size_t>(k)]);
+      if (scale_stamp_[J] == scale_stamp_value_) continue;
+      scale_stamp_[J] = scale_stamp_value_;
+      if (!(gersh0_[J] > 0)) continue;
+      const double m_new = mass0_[J] * gershgorin_row(J) / (gersh0_[J] * allowed);
+      if (!(m_new > mass_[J])) continue;
+      const double m_old = mass_[J];
+      if (m_old == mass0_[J]) ++mass_scaled_;
+      energy_.mass_scaling_J += 0.5 * m_old * v_half_[J].squaredNorm() * (1 - m_old / m_new);
+      v_half_[J] *= m_old / m_new;
+      added_mass_kg_ += m_new - m_old;
+      mass_[J] = m_new;
+    }
 }
 
 void Solid::refresh_rows(const std::vector<std::size_t>& rows) {
@@ -562,8 +630,6 @@ void Solid::handle_fracture(PhaseTimers& timers) {
     return;
   }
   refresh_rows(rows);
-  // Leapfrog with a shorter step from here on (a first-order blip at the change, once per growth).
-  dt_ = std::min(dt_, dt_base_ / breaker_->gradient_growth());
   // A rebuilt row describes the same material with other shape functions: F and the stabilisation residual
   // are kept continuous at the break, F = F_new(x) F_new(x_b)⁻¹ F(x_b) and r = r_new(x) − r_new(x_b) +
   // r(x_b), so breaking releases no energy by itself and later increments use the new, one-sided functions.
@@ -606,7 +672,12 @@ void Solid::handle_fracture(PhaseTimers& timers) {
     }
     corrected_[i] = 1;
   }
-  dt_ = std::min(dt_, dt_base_ / (breaker_->gradient_growth() * correction_max_));
+  // Leapfrog with a shorter step from here on (a first-order blip at the change, once per growth): by the
+  // largest gradient growth times the largest correction, up to time.max_step_reduction; the particles
+  // stiffer than that step allows get mass instead.
+  dt_ = std::min(
+      dt_, dt_base_ / std::min(case_.time.max_step_reduction, breaker_->gradient_growth() * correction_max_));
+  scale_masses(rows, dt_base_ / dt_);
   const double U_before = strain_energy_;
   std::vector<Eigen::Vector3d> f_before;
   if (cohesive_ && !discs_.empty()) f_before = f_int_;
@@ -746,6 +817,109 @@ void Solid::restore_last_good() {
     compute_forces(x_, t_, fi, fe, nullptr, Mode::refresh);  // F and stresses of that state, for output
   } catch (const NumericalError&) {
   }
+}
+
+void Solid::save_state(StateArchive& a) const {
+  const auto& e = energy_;
+  a.put("solid.energies",
+        std::vector<double>{e.kinetic_J, e.strain_energy_J, e.internal_work_J, e.external_work_J,
+                            e.damping_work_J, e.fracture_J, e.cohesive_J, e.mass_scaling_J, e.initial_J,
+                            e.hyperelastic ? 1.0 : 0.0, e.scale_J});
+  a.put("solid.times", std::vector<double>{t_, dt_, dt_base_, correction_max_, added_mass_kg_});
+  a.put("solid.counts", std::vector<std::int64_t>{steps_, mass_scaled_, coh_nonzero_ ? 1 : 0});
+  a.put_eigen("solid.x", x_);
+  a.put_eigen("solid.v_half", v_half_);
+  a.put_eigen("solid.f_int", f_int_);
+  a.put_eigen("solid.f_ext", f_ext_);
+  a.put_eigen("solid.F", F_);
+  a.put_eigen("solid.P", P_);
+  a.put_eigen("solid.cR", cR_);
+  a.put("solid.mass", mass_);
+  if (vp_) {
+    std::vector<Eigen::Matrix3d> tau(vp_state_.size());
+    std::vector<double> scalars(3 * vp_state_.size());
+    for (std::size_t i = 0; i < vp_state_.size(); ++i) {
+      tau[i] = vp_state_[i].tau;
+      scalars[3 * i] = vp_state_[i].eqps;
+      scalars[3 * i + 1] = vp_state_[i].eqps_rate;
+      scalars[3 * i + 2] = vp_state_[i].T_K;
+    }
+    a.put_eigen("solid.vp_tau", tau);
+    a.put("solid.vp_eqps_rate_T", std::move(scalars), 3);
+    a.put_eigen("solid.F_committed", F_committed_);
+  }
+  if (breaker_) {
+    a.put("solid.screen", screen_);
+    a.put("solid.over_since_s", over_since_s_);
+    a.put_eigen("solid.f_coh", f_coh_);
+    a.put("solid.corrected", corrected_);
+    a.put_eigen("solid.Fc", Fc_);
+    a.put_eigen("solid.rc", rc_);
+    a.put("solid.row_stiffening", row_stiffening_);
+  }
+}
+
+void Solid::restore_state(const StateArchive& a) {
+  const std::size_t n = x_.size();
+  const auto& e = a.get<double>("solid.energies", 1, 11);
+  energy_.kinetic_J = e[0];
+  energy_.strain_energy_J = e[1];
+  energy_.internal_work_J = e[2];
+  energy_.external_work_J = e[3];
+  energy_.damping_work_J = e[4];
+  energy_.fracture_J = e[5];
+  energy_.cohesive_J = e[6];
+  energy_.mass_scaling_J = e[7];
+  energy_.initial_J = e[8];
+  energy_.hyperelastic = e[9] != 0;
+  energy_.scale_J = e[10];
+  const auto& tm = a.get<double>("solid.times", 1, 5);
+  t_ = tm[0];
+  dt_ = tm[1];
+  dt_base_ = tm[2];
+  correction_max_ = tm[3];
+  added_mass_kg_ = tm[4];
+  const auto& ct = a.get<std::int64_t>("solid.counts", 1, 3);
+  steps_ = ct[0];
+  mass_scaled_ = ct[1];
+  coh_nonzero_ = ct[2] != 0;
+  a.get_eigen("solid.x", x_, n);
+  a.get_eigen("solid.v_half", v_half_, n);
+  a.get_eigen("solid.f_int", f_int_, n);
+  a.get_eigen("solid.f_ext", f_ext_, n);
+  a.get_eigen("solid.F", F_, n);
+  a.get_eigen("solid.P", P_, n);
+  a.get_eigen("solid.cR", cR_, n);
+  mass_ = a.get<double>("solid.mass", 1, n);
+  if (vp_) {
+    std::vector<Eigen::Matrix3d> tau;
+    a.get_eigen("solid.vp_tau", tau, n);
+    const auto& sc = a.get<double>("solid.vp_eqps_rate_T", 3, n);
+    for (std::size_t i = 0; i < n; ++i) {
+      vp_state_[i].tau = tau[i];
+      vp_state_[i].eqps = sc[3 * i];
+      vp_state_[i].eqps_rate = sc[3 * i + 1];
+      vp_state_[i].T_K = sc[3 * i + 2];
+    }
+    a.get_eigen("solid.F_committed", F_committed_, n);
+  }
+  if (breaker_) {
+    screen_ = a.get<std::uint8_t>("solid.screen", 1, n);
+    over_since_s_ = a.get<double>("solid.over_since_s", 1, n);
+    a.get_eigen("solid.f_coh", f_coh_, n);
+    corrected_ = a.get<std::uint8_t>("solid.corrected");
+    a.get_eigen("solid.Fc", Fc_);
+    a.get_eigen("solid.rc", rc_);
+    row_stiffening_ = a.get<double>("solid.row_stiffening");
+    // The fracture model restored the shape table: the float copies follow it, and the mass-scaling row
+    // sums are those of the restored rows.
+    refresh_hot_tables();
+    if (!mass0_.empty())
+      for (std::size_t i = 0; i < n; ++i) row_sums(i);
+  }
+  for (std::size_t i = 0; i < n; ++i) M_[i] << -cR_[i], P_[i];
+  forces_current_ = true;
+  save_good_state();
 }
 
 void Solid::step(PhaseTimers& timers) {

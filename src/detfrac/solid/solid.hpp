@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "detfrac/core/case.hpp"
+#include "detfrac/core/state_archive.hpp"
 #include "detfrac/core/timer.hpp"
 #include "detfrac/fracture/cohesive.hpp"
 #include "detfrac/fracture/links.hpp"
@@ -36,6 +37,9 @@ struct Energies {
   // Work done against the cohesive ties of crack discs (fracture/cohesive.hpp): dissipated by softening,
   // or held on their elastic unloading branch.
   double cohesive_J = 0;
+  // Kinetic energy removed when selective mass scaling adds mass to a moving particle at fixed momentum
+  // (time.max_step_reduction): counted like damping.
+  double mass_scaling_J = 0;
   double initial_J = 0;      // KE + U at t = 0
   bool hyperelastic = true;  // false: no stored energy function, the balance uses the internal work
   double scale_J = 0;        // running maximum of max(KE, U, |W_ext|)
@@ -45,7 +49,7 @@ struct Energies {
   double balance_error() const;
   double imbalance_J() const {
     return kinetic_J + (hyperelastic ? strain_energy_J + fracture_J : internal_work_J) + cohesive_J +
-           damping_work_J - external_work_J - initial_J;
+           damping_work_J + mass_scaling_J - external_work_J - initial_J;
   }
 };
 
@@ -79,7 +83,10 @@ class Solid {
   // The Cauchy stress the fracture criterion reads at i (fracture.stress): its own, or the volume average
   // over its column through the wall, over the members it still links to. Needs fracture attached.
   Eigen::Matrix3d criterion_stress(std::size_t i) const;
-  double mass_kg() const;
+  double mass_kg() const;  // of the material (without the mass added by mass scaling)
+  // Mass added by selective mass scaling (time.max_step_reduction) so far, and on how many particles.
+  double added_mass_kg() const { return added_mass_kg_; }
+  std::int64_t mass_scaled_particles() const { return mass_scaled_; }
   // Material state at each particle: temperature (T0 for the elastic law), equivalent plastic strain and
   // effective (von Mises) Cauchy stress.
   double temperature_K(std::size_t i) const {
@@ -95,6 +102,12 @@ class Solid {
   void set_positions(const std::vector<Eigen::Vector3d>& x);
   // Rolls the state back to the last good step (after a NumericalError).
   void restore_last_good();
+  // Checkpoint/restart (io/checkpoint.hpp): everything the next step reads, under "solid.*" (the fracture
+  // model saves its own). restore_state needs a solid built from the same case and set-up, with fracture
+  // attached and the fracture model restored first; the run then continues as if never stopped (the same
+  // numbers, bit for bit, on the same thread count).
+  void save_state(StateArchive& a) const;
+  void restore_state(const StateArchive& a);
 
   // Fracture (fracture/links.hpp): after every step's force evaluation, particles whose criterion holds
   // crack through the breaker, which edits the shape table this solid reads; the solid then refreshes its
@@ -115,6 +128,17 @@ class Solid {
   void refresh_hot_tables();  // float copies of the shape table and b_J, after any change of the table
   void refresh_rows(const std::vector<std::size_t>& rows);  // the same for rows rebuilt after fracture
   void handle_fracture(PhaseTimers& timers);
+  // Selective mass scaling after a rebuild of `rows` (time.max_step_reduction). The stable step of
+  // particle J is bounded through Gershgorin's theorem by its row sum of the stiffness over its mass,
+  //   G_J = Σ_I V_I [C s_I |∇N_J(X_I)| Σ_K |∇N_K(X_I)| + c |δ_IJ − N_J(X_I)| Σ_K |δ_IK − N_K(X_I)|],
+  // C = λ + 2μ, c the stabilisation modulus, s_I = |Fc_I|² the stiffening of a corrected row. A rebuilt
+  // row's one-sided functions are steeper and G_J grows. With the step at dt_base/s, J is stable while
+  // G_J/G0_J ≤ s²; beyond it J gets the mass m0_J G_J / (G0_J s²) (never less than it has), which keeps its
+  // bound at what the step allows. Momentum is kept (v ← v m_old/m_new); the kinetic energy that removes is
+  // booked in Energies::mass_scaling_J.
+  void scale_masses(const std::vector<std::size_t>& rows, double step_reduction);
+  double gershgorin_row(std::size_t J) const;  // G_J at the current table (row sums of rows_ below)
+  void row_sums(std::size_t I);                // Σ_K |∇N_K(X_I)| and Σ_K |δ_IK − N_K(X_I)| of row I
   // Ties for this step's discs from the force the rebuild removed, R = f_before − f_after (cohesive.hpp).
   void insert_ties(const std::vector<Eigen::Vector3d>& f_before, const std::vector<std::size_t>& rows);
   void cohesive_forces();  // f_coh_ at x_, and separation of the links of ties that opened
@@ -158,6 +182,12 @@ class Solid {
 
   std::vector<Eigen::Vector3d> X_, x_, v_half_, f_int_, f_ext_;
   std::vector<double> mass_, volume_;
+  // Selective mass scaling: the material mass, G0_J of the intact table, per-row sums and stiffening.
+  std::vector<double> mass0_, gersh0_, row_grad_sum_, row_stab_sum_, row_stiffening_;
+  std::vector<std::int32_t> scale_stamp_;
+  std::int32_t scale_stamp_value_ = 0;
+  double p_wave_modulus_Pa_ = 0, added_mass_kg_ = 0;
+  std::int64_t mass_scaled_ = 0;
   std::vector<Eigen::Matrix3d> F_, P_;  // F and the first Piola–Kirchhoff stress at each particle
   std::vector<Eigen::Vector3d> cR_;     // c r at each particle (stabilisation)
   // The hot loops read single-precision copies of the shape table (half the memory traffic of the

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# test_restart.sh — checkpoint/restart (io/checkpoint.*, `detfrac run --restart`) against an exact identity:
+# a run stopped and continued gives the same numbers, bit for bit, as the same run made in one go. The case
+# is a small notched tube of thermo-viscoplastic Al under a static pressure that cracks it from 57 µs, with
+# cohesive ties and mass scaling, so the checkpoint carries every kind of state (material, links, rebuilt
+# shape functions, ties, added mass). Checked:
+#  * a run to 59 µs (after the first breaks), continued with --restart to 70 µs: history.csv (every step's
+#    energies and broken links) and crack_map.csv equal those of one run to 70 µs;
+#  * SIGTERM during a run: exit 1, summary.json says "stopped", the checkpoint is written, and --restart
+#    finishes the run with the same history as the run in one go;
+#  * --restart with a changed deck key, or a finished run without a later time.end: exit 2 naming the cause,
+#    outputs untouched.
+# Usage: test_restart.sh <detfrac binary> <source dir>
+set -u
+bin=$1; src=$2
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+cd "$work"
+export DETFRAC_NO_PICTURES=1
+fail=0
+case_toml="$src/cases/chao_2in.toml"
+S=(--threads 1 --set 'tube.length="60 mm"' --set 'notch.z_center="30 mm"' --set 'notch.length="25.4 mm"'
+   --set 'particles.spacing="2 mm"' --set 'load.source="static"' --set 'load.pressure="5 MPa"'
+   --set 'load.ramp="50 us"' --set fracture.threshold_factor=1 --set 'probe=[]' --set 'output.interval="10 us"')
+run() { "$bin" run "$case_toml" "${S[@]}" "$@" >log.txt 2>&1; }
+check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; cat log.txt; fail=1; fi; }
+
+run --out whole --set 'time.end="70 us"'; check '[ $? -eq 0 ]' "run in one go"
+cut=$(grep -o '"cut_links": [0-9]*' whole/summary.json | grep -o '[0-9]*$')
+check '[ "${cut:-0}" -gt 0 ]' "the reference run cracks ($cut links cut)"
+
+run --out split --set 'time.end="59 us"'; check '[ $? -eq 0 ] && [ -s split/checkpoint.h5 ]' "first leg to 59 us writes checkpoint.h5"
+first=$(grep -o '"cut_links": [0-9]*' split/summary.json | grep -o '[0-9]*$')
+check '[ "${first:-0}" -gt 0 ] && [ "$first" -lt "$cut" ]' "the split falls while the crack grows ($first of $cut links cut by 59 us)"
+run --out split --set 'time.end="70 us"' --restart; check '[ $? -eq 0 ] && grep -q "restart from" log.txt' "--restart continues to 70 us"
+check 'cmp -s whole/history.csv split/history.csv' "history.csv of the continued run equals the run in one go"
+check 'cmp -s whole/crack_map.csv split/crack_map.csv' "crack_map.csv of the continued run equals the run in one go"
+check 'grep -q "\"restarted\": true" split/summary.json' "summary.json records the restart"
+
+# A stop by SIGTERM once the run is well under way, then a restart.
+"$bin" run "$case_toml" "${S[@]}" --out stop --set 'time.end="70 us"' >log.txt 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do  # the run logs its progress every ~30 s; wait for the first snapshots instead
+  [ -e stop/particles_00003.vtu ] && break
+  sleep 0.05
+done
+kill -TERM $pid; wait $pid; rc=$?
+check '[ $rc -eq 1 ] && grep -q "\"stopped\"" stop/summary.json && [ -s stop/checkpoint.h5 ]' \
+  "SIGTERM: exit 1 (got $rc), summary.json says stopped, checkpoint written"
+run --out stop --set 'time.end="70 us"' --restart; check '[ $? -eq 0 ]' "--restart after the stop"
+check 'cmp -s whole/history.csv stop/history.csv' "history.csv after stop + restart equals the run in one go"
+
+# Refusals: exit 2, nothing touched.
+cp stop/summary.json before.json
+run --out stop --set 'time.end="70 us"' --set fracture.threshold_factor=2 --restart; rc=$?
+check '[ $rc -eq 2 ] && grep -q "deck differs" log.txt && cmp -s before.json stop/summary.json' "a changed deck is refused (exit $rc)"
+run --out stop --set 'time.end="70 us"' --restart; rc=$?
+check '[ $rc -eq 2 ] && grep -q "raise" log.txt && cmp -s before.json stop/summary.json' "a finished run without a later time.end is refused (exit $rc)"
+run --out nothing_here --restart; rc=$?
+check '[ $rc -eq 2 ] && [ ! -e nothing_here ]' "--restart without a checkpoint is refused (exit $rc)"
+exit $fail
