@@ -112,9 +112,9 @@ KeySpec string(std::string path, std::string def, std::string doc,
   return k;
 }
 
-const std::vector<std::string> kOutputFields = {"displacement",     "velocity",    "stress",
-                                                "damage",           "temperature", "plastic_strain",
-                                                "effective_stress", "volume",      "layer"};
+const std::vector<std::string> kOutputFields = {
+    "displacement",   "velocity",         "stress", "damage", "temperature",
+    "plastic_strain", "effective_stress", "volume", "layer",  "mass_ratio"};
 const std::vector<std::string> kProbeQuantities = {"hoop_strain",     "axial_strain", "radial_displacement",
                                                    "pressure",        "temperature",  "plastic_strain",
                                                    "effective_stress"};

@@ -172,7 +172,7 @@ namespace {
 // Point fields of one snapshot, in the order the deck lists them.
 struct Snapshot {
   std::vector<double> points, displacement, velocity, stress, effective, volume, layer, damage, temperature,
-      plastic;
+      plastic, mass_ratio;
 };
 
 void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, const fs::path& dir,
@@ -191,6 +191,7 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
     for (std::size_t i = 0; i < n; ++i) sn.damage[i] = br->damage(i);
   sn.temperature.resize(n);
   sn.plastic.resize(n);
+  sn.mass_ratio.resize(n);
   const auto& x = sol.position();
   const auto& X = sol.reference();
   const auto& v = sol.velocity();
@@ -206,6 +207,7 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
     sn.effective[i] = sol.effective_stress_Pa(i);
     sn.temperature[i] = sol.temperature_K(i);
     sn.plastic[i] = sol.plastic_strain(i);
+    sn.mass_ratio[i] = sol.mass_ratio(i);
     sn.layer[i] = s.tube.layer[i];
   }
   std::vector<io::PointField> fields;
@@ -228,6 +230,8 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
       fields.push_back({f, 1, sn.temperature});
     else if (f == "plastic_strain")
       fields.push_back({f, 1, sn.plastic});
+    else if (f == "mass_ratio")
+      fields.push_back({f, 1, sn.mass_ratio});  // m / m0: the mass scaling near cracks
   }
   io::write_vtu(dir / name, sn.points, fields, sol.time_s());
   pvd.add(sol.time_s(), name);

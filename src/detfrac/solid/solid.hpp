@@ -87,6 +87,7 @@ class Solid {
   // Mass added by selective mass scaling (time.max_step_reduction) so far, and on how many particles.
   double added_mass_kg() const { return added_mass_kg_; }
   std::int64_t mass_scaled_particles() const { return mass_scaled_; }
+  double mass_ratio(std::size_t i) const { return mass0_.empty() ? 1.0 : mass_[i] / mass0_[i]; }  // m / m0
   // Material state at each particle: temperature (T0 for the elastic law), equivalent plastic strain and
   // effective (von Mises) Cauchy stress.
   double temperature_K(std::size_t i) const {
