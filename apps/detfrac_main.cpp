@@ -44,7 +44,7 @@ int dispatch(int argc, char** argv) {
   bool restart = false;
   run->add_flag("--restart", restart,
                 "Continue the run in the output folder from its checkpoint.h5 (same deck; time.end and "
-                "output.checkpoint_every may change)");
+                "the [output] keys may change)");
 
   auto* check = app.add_subcommand(
       "check", "Validate a case and print the resolved deck and derived figures; writes nothing");

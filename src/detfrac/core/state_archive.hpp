@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -38,6 +39,23 @@ class StateArchive {
   }
   void put_text(const std::string& name, const std::string& text) {
     put(name, std::vector<std::uint8_t>(text.begin(), text.end()));
+  }
+
+  // One call for any per-particle array: scalars (double, uint8) as one column, fixed-size Eigen types as one
+  // row each. Lets a class list its arrays once for both directions (Solid::state_arrays).
+  template <class T>
+  void put_array(const std::string& name, const std::vector<T>& values) {
+    if constexpr (std::is_arithmetic_v<T>)
+      put(name, values);
+    else
+      put_eigen(name, values);
+  }
+  template <class T>
+  void get_array(const std::string& name, std::vector<T>& out, std::size_t rows = kAnyRows) const {
+    if constexpr (std::is_arithmetic_v<T>)
+      out = get<T>(name, 1, rows);
+    else
+      get_eigen(name, out, rows);
   }
 
   bool has(const std::string& name) const { return entries_.count(name) != 0; }

@@ -318,7 +318,8 @@ extern "C" void on_stop_signal(int sig) {
 }
 
 // The resolved deck without what a restart may change: the header comment (version, git hash), time.end and
-// output.checkpoint_every.
+// the [output] table (snapshot fields and interval, checkpoint interval: none of them changes the physics),
+// and [provenance] (a rebuilt binary may continue a run; run_case warns when the git hash differs).
 std::string restart_identity(const std::string& resolved_toml) {
   std::istringstream in(resolved_toml);
   std::string line, section, out;
@@ -326,10 +327,17 @@ std::string restart_identity(const std::string& resolved_toml) {
     if (line.rfind('#', 0) == 0) continue;
     if (line.rfind('[', 0) == 0) section = line;
     if (section == "[time]" && line.rfind("end =", 0) == 0) continue;
-    if (section == "[output]" && line.rfind("checkpoint_every =", 0) == 0) continue;
+    if (section == "[output]" || section == "[provenance]") continue;
     out += line + "\n";
   }
   return out;
+}
+
+// The git_hash line of the resolved deck's [provenance].
+std::string restart_provenance(const std::string& resolved_toml) {
+  const auto k = resolved_toml.find("\ngit_hash = ");
+  return k == std::string::npos ? std::string()
+                                : resolved_toml.substr(k + 1, resolved_toml.find('\n', k + 1) - k - 1);
 }
 
 }  // namespace
@@ -392,8 +400,12 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     if (restart_identity(restart->get_text("run.resolved_toml")) != restart_identity(resolved_toml))
       throw InputError(
           fmt::format("--restart: the deck differs from the one {} was written with (only time.end and "
-                      "output.checkpoint_every may change); compare with {}",
+                      "the [output] keys may change); compare with {}",
                       checkpoint_path.string(), (opt.out_dir / "resolved.toml").string()));
+    if (restart_provenance(restart->get_text("run.resolved_toml")) != restart_provenance(resolved_toml))
+      spdlog::warn("--restart: {} was written by another build ({}); this is {}", checkpoint_path.string(),
+                   restart_provenance(restart->get_text("run.resolved_toml")),
+                   restart_provenance(resolved_toml));
     const double t_restart = restart->get<double>("solid.times", 1, 5)[0];
     if (t_restart >= c.time.end_s - 1e-12)
       throw InputError(

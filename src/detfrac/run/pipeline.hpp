@@ -47,8 +47,7 @@ void print_derived(const Case& c, const Setup& s, std::ostream& os);
 struct RunOptions {
   std::filesystem::path out_dir;
   int threads = 1;
-  // Continue from out_dir/checkpoint.h5 (the deck must match it except time.end and
-  // output.checkpoint_every).
+  // Continue from out_dir/checkpoint.h5 (the deck must match it except time.end and the [output] keys).
   bool restart = false;
 };
 

@@ -11,6 +11,7 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <string_view>
 
 #include "detfrac/core/errors.hpp"
 #include "detfrac/material/from_case.hpp"
@@ -819,6 +820,29 @@ void Solid::restore_last_good() {
   }
 }
 
+template <class Self, class F>
+void Solid::state_arrays(Self& self, F&& f) {
+  f("solid.x", self.x_);
+  f("solid.v_half", self.v_half_);
+  // The forces of the last evaluation: the first step after a restart kicks with these very numbers.
+  f("solid.f_int", self.f_int_);
+  f("solid.f_ext", self.f_ext_);
+  f("solid.F", self.F_);
+  f("solid.P", self.P_);
+  f("solid.cR", self.cR_);
+  f("solid.mass", self.mass_);
+  if (self.vp_) f("solid.F_committed", self.F_committed_);
+  if (self.breaker_) {
+    f("solid.screen", self.screen_);
+    f("solid.over_since_s", self.over_since_s_);
+    f("solid.f_coh", self.f_coh_);
+    f("solid.corrected", self.corrected_);
+    f("solid.Fc", self.Fc_);
+    f("solid.rc", self.rc_);
+    f("solid.row_stiffening", self.row_stiffening_);
+  }
+}
+
 void Solid::save_state(StateArchive& a) const {
   const auto& e = energy_;
   a.put("solid.energies",
@@ -827,35 +851,16 @@ void Solid::save_state(StateArchive& a) const {
                             e.hyperelastic ? 1.0 : 0.0, e.scale_J});
   a.put("solid.times", std::vector<double>{t_, dt_, dt_base_, correction_max_, added_mass_kg_});
   a.put("solid.counts", std::vector<std::int64_t>{steps_, mass_scaled_, coh_nonzero_ ? 1 : 0});
-  a.put_eigen("solid.x", x_);
-  a.put_eigen("solid.v_half", v_half_);
-  a.put_eigen("solid.f_int", f_int_);
-  a.put_eigen("solid.f_ext", f_ext_);
-  a.put_eigen("solid.F", F_);
-  a.put_eigen("solid.P", P_);
-  a.put_eigen("solid.cR", cR_);
-  a.put("solid.mass", mass_);
+  state_arrays(*this, [&](const char* name, const auto& v) { a.put_array(name, v); });
   if (vp_) {
     std::vector<Eigen::Matrix3d> tau(vp_state_.size());
-    std::vector<double> scalars(3 * vp_state_.size());
+    std::vector<Eigen::Vector3d> scalars(vp_state_.size());
     for (std::size_t i = 0; i < vp_state_.size(); ++i) {
       tau[i] = vp_state_[i].tau;
-      scalars[3 * i] = vp_state_[i].eqps;
-      scalars[3 * i + 1] = vp_state_[i].eqps_rate;
-      scalars[3 * i + 2] = vp_state_[i].T_K;
+      scalars[i] << vp_state_[i].eqps, vp_state_[i].eqps_rate, vp_state_[i].T_K;
     }
     a.put_eigen("solid.vp_tau", tau);
-    a.put("solid.vp_eqps_rate_T", std::move(scalars), 3);
-    a.put_eigen("solid.F_committed", F_committed_);
-  }
-  if (breaker_) {
-    a.put("solid.screen", screen_);
-    a.put("solid.over_since_s", over_since_s_);
-    a.put_eigen("solid.f_coh", f_coh_);
-    a.put("solid.corrected", corrected_);
-    a.put_eigen("solid.Fc", Fc_);
-    a.put_eigen("solid.rc", rc_);
-    a.put("solid.row_stiffening", row_stiffening_);
+    a.put_eigen("solid.vp_eqps_rate_T", scalars);
   }
 }
 
@@ -883,34 +888,25 @@ void Solid::restore_state(const StateArchive& a) {
   steps_ = ct[0];
   mass_scaled_ = ct[1];
   coh_nonzero_ = ct[2] != 0;
-  a.get_eigen("solid.x", x_, n);
-  a.get_eigen("solid.v_half", v_half_, n);
-  a.get_eigen("solid.f_int", f_int_, n);
-  a.get_eigen("solid.f_ext", f_ext_, n);
-  a.get_eigen("solid.F", F_, n);
-  a.get_eigen("solid.P", P_, n);
-  a.get_eigen("solid.cR", cR_, n);
-  mass_ = a.get<double>("solid.mass", 1, n);
+  // Arrays that are empty until fracture starts (the continuity corrections) may be empty in the file.
+  state_arrays(*this, [&](const char* name, auto& v) {
+    const bool lazy = std::string_view(name) == "solid.corrected" || std::string_view(name) == "solid.Fc" ||
+                      std::string_view(name) == "solid.rc";
+    a.get_array(name, v, lazy ? StateArchive::kAnyRows : n);
+  });
   if (vp_) {
     std::vector<Eigen::Matrix3d> tau;
+    std::vector<Eigen::Vector3d> scalars;
     a.get_eigen("solid.vp_tau", tau, n);
-    const auto& sc = a.get<double>("solid.vp_eqps_rate_T", 3, n);
+    a.get_eigen("solid.vp_eqps_rate_T", scalars, n);
     for (std::size_t i = 0; i < n; ++i) {
       vp_state_[i].tau = tau[i];
-      vp_state_[i].eqps = sc[3 * i];
-      vp_state_[i].eqps_rate = sc[3 * i + 1];
-      vp_state_[i].T_K = sc[3 * i + 2];
+      vp_state_[i].eqps = scalars[i][0];
+      vp_state_[i].eqps_rate = scalars[i][1];
+      vp_state_[i].T_K = scalars[i][2];
     }
-    a.get_eigen("solid.F_committed", F_committed_, n);
   }
   if (breaker_) {
-    screen_ = a.get<std::uint8_t>("solid.screen", 1, n);
-    over_since_s_ = a.get<double>("solid.over_since_s", 1, n);
-    a.get_eigen("solid.f_coh", f_coh_, n);
-    corrected_ = a.get<std::uint8_t>("solid.corrected");
-    a.get_eigen("solid.Fc", Fc_);
-    a.get_eigen("solid.rc", rc_);
-    row_stiffening_ = a.get<double>("solid.row_stiffening");
     // The fracture model restored the shape table: the float copies follow it, and the mass-scaling row
     // sums are those of the restored rows.
     refresh_hot_tables();

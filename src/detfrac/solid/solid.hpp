@@ -126,6 +126,10 @@ class Solid {
   // the committed state at F(x) without updating it; elastic_probe: the elastic law at F(x), for the
   // time-step estimate (the elastic moduli bound ω_max of the viscoplastic solid too).
   enum class Mode { advance, refresh, elastic_probe };
+  // The per-particle arrays of a checkpoint, listed once for save_state and restore_state:
+  // f(name, array) for each (Self = Solid or const Solid).
+  template <class Self, class F>
+  static void state_arrays(Self& self, F&& f);
   void refresh_hot_tables();  // float copies of the shape table and b_J, after any change of the table
   void refresh_rows(const std::vector<std::size_t>& rows);  // the same for rows rebuilt after fracture
   void handle_fracture(PhaseTimers& timers);
