@@ -16,13 +16,18 @@ the 0.59 ms of the 280k run). What is physics and what is baseline:
   * against the experiment (reference_data.md §1c, 2 in): the crack farther from the detonation (downstream)
     branches both ways round the tube. (Ours branches upstream too, where the experiment's crack curved one
     way; that is not asserted, docs/validation.md reports it.)
-  * regression baseline: the axial crack lengths past each notch end, 50.5 mm upstream and 53.7 mm downstream
-    at 0.4 ms (the default run, docs/validation.md). The tips leave the notch ends at about 0.22 ms, so that is
-    a mean speed of about 290 m/s, 0.1 c_R, the range of dynamic ductile crack growth; no measured Chao crack
-    speed exists to compare with (reference_data.md §1c: NOT FOUND).
-Tolerances: crack extents move by a lattice ring (3.16 mm) or more with rounding-level detail (the notched-
-tube test showed the tips moving by millimetres with a change of summation order), so lengths are checked
-to +-40 % or two rings, whichever is larger.
+  * regression baseline: the axial crack lengths past each notch end, 40 mm upstream and 27 mm downstream at
+    0.4 ms: the means of an ensemble of three runs of the shipped case whose step differs by 0.01 % (time.safety
+    0.8, 0.7999, 0.8001; docs/validation.md, "Regression run"), which gave 32 / 47 / 41 mm upstream and
+    28 / 28 / 25 mm downstream. The thread count does not enter (2 threads reproduce the 1-thread run to the last
+    digit), so the ensemble measures how far rounding-level detail moves a crack of this chaotic model: the
+    tips leave the notch ends at about 0.22 ms, so that is a mean speed of 100-250 m/s, below 0.1 c_R, the range
+    of dynamic ductile crack growth; no measured Chao crack speed exists to compare with (reference_data.md §1c:
+    NOT FOUND).
+Tolerances: +-40 % or two lattice rings (3.16 mm), whichever is larger; that band holds every run of the
+ensemble. (The previous baseline, 50.5 / 53.7 mm from the code before mass scaling, failed under the same 0.01 %
+change of the step: its upstream crack fell to 28 mm. Mass scaling shortened the downstream crack at 34.6k
+particles in every run, from 51-54 to 25-28 mm; docs/validation.md discusses it.)
 """
 import json
 import sys
@@ -37,8 +42,8 @@ RING_M = 3.16e-3
 
 # Reviewed values (value, tolerance; None: the length band below).
 EXPECTED = {
-    "upstream_axial_length_m": (50.5e-3, None),
-    "downstream_axial_length_m": (53.7e-3, None),
+    "upstream_axial_length_m": (40e-3, None),
+    "downstream_axial_length_m": (27e-3, None),
 }
 CJ_SPEED_M_S = 2402.1  # reference_data.md §2, 180 kPa
 NOTCH_LENGTH_M = 50.8e-3
