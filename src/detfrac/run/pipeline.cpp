@@ -430,8 +430,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   const auto total_steps = static_cast<std::int64_t>(std::ceil(c.time.end_s / dt - 1e-9));
   spdlog::info("load: {}", load->describe());
   spdlog::info(
-      "critical time step {:.4g} ns (power iteration on M^-1 K); dt = {:.4g} ns; {} steps to {:.4g} s",
-      1e9 * dt_crit, 1e9 * dt, total_steps, c.time.end_s);
+      "critical time step {:.4g} ns (power iteration on M^-1 K{}); dt = {:.4g} ns; {} steps to {:.4g} s",
+      1e9 * dt_crit, restart ? ", from the checkpoint" : "", 1e9 * dt, total_steps, c.time.end_s);
 
   // Only now, with a valid deck and a working set-up, is anything written.
   fs::create_directories(opt.out_dir);
