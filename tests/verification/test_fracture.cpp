@@ -385,6 +385,28 @@ TEST(Fracture, CohesiveNotchedTubeDissipatesTheFractureEnergy) {
   // The work done on the ties covers the energy dissipated by the opened ones (the rest holds in ties
   // still softening or unloaded).
   EXPECT_GE(sim.solid->energies().cohesive_J, 0.99 * Gc * opened_area);
+  // Every tie's unloading stiffness is stable at the step: the rank-one K = R Rᵀ/(|R| q_u) has the single
+  // eigenvalue ω² = Σ |R_i|²/m_i / (|R| q_u) of M⁻¹K, held to ω Δt ≤ kTieOmegaDt; with q_u = 0.1 q_c alone
+  // some ties would pass it (what made a 140k Chao run blow up).
+  double omega_dt_max = 0, omega_dt_plain_max = 0;
+  const double dt = sim.solid->time_step_s();
+  for (const auto& t : coh.ties()) {
+    if (!(t.q_critical_m > 0)) continue;
+    double s = 0;
+    for (std::size_t a = 0; a < t.particle.size(); ++a) {
+      const auto i = static_cast<std::size_t>(t.particle[a]);
+      const double m =
+          sim.c().material.density_kg_m3 * sim.setup.tube.volume_m3[i] * sim.solid->mass_ratio(i);
+      s += t.force_N[a].squaredNorm() / m;
+    }
+    omega_dt_max = std::max(omega_dt_max, std::sqrt(s / (t.norm_N * t.q_unload_m)) * dt);
+    omega_dt_plain_max =
+        std::max(omega_dt_plain_max,
+                 std::sqrt(s / (t.norm_N * fracture::CohesiveZones::kUnloadFraction * t.q_critical_m)) * dt);
+  }
+  EXPECT_LE(omega_dt_max, fracture::CohesiveZones::kTieOmegaDt * (1 + 1e-9));
+  std::printf("ties: largest omega dt on the unloading branch %.3f (%.3f with q_u = 0.1 q_c alone)\n",
+              omega_dt_max, omega_dt_plain_max);
   std::printf(
       "cohesive: %zu ties, %zu open, opened area %.3g mm^2 (axial crack %.3g mm^2), dissipated %.3g J, "
       "work %.3g J, G_c A_open %.3g J\n",

@@ -17,6 +17,7 @@ void CohesiveZones::insert(CohesiveTie tie) {
     return;
   }
   tie.q_critical_m = 2 * energy_J_m2_ * tie.area_m2 / tie.norm_N;
+  tie.q_unload_m = std::max(kUnloadFraction * tie.q_critical_m, tie.q_stable_m);
   tie.q_max_m = 0;
   active_.push_back(ties_.size());
   ties_.push_back(std::move(tie));
@@ -39,7 +40,7 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
       opened.emplace_back(t.link_begin, t.link_end);
       continue;
     }
-    const double qu = kUnloadFraction * t.q_critical_m;
+    const double qu = t.q_unload_m;
     const double phi = std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
     const double scale = (1 - D) * phi;
     if (scale > 0)
@@ -69,26 +70,40 @@ void CohesiveZones::save_state(StateArchive& a) const {
     force.insert(force.end(), t.force_N.begin(), t.force_N.end());
     x0.insert(x0.end(), t.x0_m.begin(), t.x0_m.end());
     offset.push_back(static_cast<std::int64_t>(particle.size()));
-    scalars.insert(scalars.end(), {t.norm_N, t.q_critical_m, t.q_max_m, t.area_m2});
+    scalars.insert(scalars.end(), {t.norm_N, t.q_critical_m, t.q_max_m, t.area_m2, t.q_unload_m});
     links.insert(links.end(), {t.link_begin, t.link_end, t.open ? 1 : 0});
   }
   a.put("cohesive.tie_offset", std::move(offset));
   a.put("cohesive.particle", std::move(particle));
   a.put_eigen("cohesive.force", force);
   a.put_eigen("cohesive.x0", x0);
-  a.put("cohesive.tie_norm_qc_qmax_area", std::move(scalars), 4);
+  a.put("cohesive.tie_norm_qc_qmax_area_qu", std::move(scalars), 5);
   a.put("cohesive.tie_links_open", std::move(links), 3);
   a.put_int("cohesive.opened", static_cast<std::int64_t>(opened_));
 }
 
-void CohesiveZones::restore_state(const StateArchive& a) {
+double CohesiveZones::stable_unload_length(const CohesiveTie& tie, const std::vector<double>& mass_kg,
+                                           double dt_s) {
+  double s = 0, norm2 = 0;
+  for (std::size_t a = 0; a < tie.particle.size(); ++a) {
+    s += tie.force_N[a].squaredNorm() / mass_kg[static_cast<std::size_t>(tie.particle[a])];
+    norm2 += tie.force_N[a].squaredNorm();
+  }
+  return norm2 > 0 ? s * dt_s * dt_s / (std::sqrt(norm2) * kTieOmegaDt * kTieOmegaDt) : 0.0;
+}
+
+void CohesiveZones::restore_state(const StateArchive& a, const std::vector<double>& mass_kg, double dt_s) {
   const auto& offset = a.get<std::int64_t>("cohesive.tie_offset");
   const std::size_t T = offset.size() - 1;
   const auto& particle = a.get<std::int64_t>("cohesive.particle");
   std::vector<Eigen::Vector3d> force, x0;
   a.get_eigen("cohesive.force", force, particle.size());
   a.get_eigen("cohesive.x0", x0, particle.size());
-  const auto& scalars = a.get<double>("cohesive.tie_norm_qc_qmax_area", 4, T);
+  // Checkpoints before the stable unloading length (session 6) hold four columns.
+  const bool old = a.has("cohesive.tie_norm_qc_qmax_area");
+  const std::size_t w = old ? 4 : 5;
+  const auto& scalars =
+      a.get<double>(old ? "cohesive.tie_norm_qc_qmax_area" : "cohesive.tie_norm_qc_qmax_area_qu", w, T);
   const auto& links = a.get<std::int64_t>("cohesive.tie_links_open", 3, T);
   ties_.clear();
   active_.clear();
@@ -100,10 +115,16 @@ void CohesiveZones::restore_state(const StateArchive& a) {
       t.force_N.push_back(force[uk]);
       t.x0_m.push_back(x0[uk]);
     }
-    t.norm_N = scalars[4 * d];
-    t.q_critical_m = scalars[4 * d + 1];
-    t.q_max_m = scalars[4 * d + 2];
-    t.area_m2 = scalars[4 * d + 3];
+    t.norm_N = scalars[w * d];
+    t.q_critical_m = scalars[w * d + 1];
+    t.q_max_m = scalars[w * d + 2];
+    t.area_m2 = scalars[w * d + 3];
+    if (old) {
+      t.q_stable_m = stable_unload_length(t, mass_kg, dt_s);
+      t.q_unload_m = std::max(kUnloadFraction * t.q_critical_m, t.q_stable_m);
+    } else {
+      t.q_unload_m = scalars[w * d + 4];
+    }
     t.link_begin = links[3 * d];
     t.link_end = links[3 * d + 1];
     t.open = links[3 * d + 2] != 0;

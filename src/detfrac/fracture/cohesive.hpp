@@ -12,10 +12,14 @@
 // q the generalised opening conjugate to the tie's force pattern (R resists opening, so q grows as the
 // crack faces part), D = max(q)/q_c the damage, and q_c = 2 G_c A / |R| so that the work to open the tie
 // fully, ∫ (1 − q/q_c)|R| dq = ½ |R| q_c, is G_c times the disc's crack area A. Unloading (q < max q) is
-// elastic with a stiffness capped at |R|/(kUnloadFraction q_c): φ = clamp((q − q_max + q_u)/q_u, 0, 1),
-// q_u = kUnloadFraction q_c. So the force is continuous when links break (no sudden release, no radiated
-// shock), a tie that closes carries nothing, and a crack needs energy to open: under a nearly uniform
-// stress the first tie to soften unloads the others (localisation), as in a softening bar.
+// elastic with a stiffness capped at |R|/q_u: φ = clamp((q − q_max + q_u)/q_u, 0, 1), q_u = kUnloadFraction
+// q_c, or more where that stiffness would be unstable at the time step: the tie is the rank-one stiffness
+// K = (1 − D) R Rᵀ/(|R| q_u), whose one non-zero eigenvalue of M⁻¹K is ω² = (1 − D) Σ_i |R_i|²/m_i / (|R|
+// q_u) exactly; q_u ≥ q_stable = Σ_i |R_i|²/m_i Δt² / (|R| kTieOmegaDt²) keeps ω Δt ≤ kTieOmegaDt. (At 140k
+// particles q_c is a few nanometres, the stiffness |R|/(0.1 q_c) of a tie put ω Δt near 1.5 and a Chao run
+// blew up with the ties doing −65 J of work.) So the force is continuous when links break (no sudden release,
+// no radiated shock), a tie that closes carries nothing, and a crack needs energy to open: under a nearly
+// uniform stress the first tie to soften unloads the others (localisation), as in a softening bar.
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
@@ -31,6 +35,10 @@ struct CohesiveTie {
   std::vector<Eigen::Vector3d> x0_m;     // positions at insertion
   double norm_N = 0;                     // |R|
   double q_critical_m = 0, q_max_m = 0;  // q_c and the largest opening so far
+  // Lower bound on the unloading length q_u from the stability of the explicit step (insert() takes the
+  // larger of it and kUnloadFraction q_c).
+  double q_stable_m = 0;
+  double q_unload_m = 0;  // q_u
   double area_m2 = 0;
   std::int64_t link_begin = 0, link_end = 0;  // the disc's links in LinkBreaker::broken()
   bool open = false;                          // D reached 1: the faces are free
@@ -39,6 +47,7 @@ struct CohesiveTie {
 class CohesiveZones {
  public:
   static constexpr double kUnloadFraction = 0.1;
+  static constexpr double kTieOmegaDt = 0.5;  // the material's own ω Δt is up to 2 time.safety = 1.6
 
   explicit CohesiveZones(double energy_J_m2) : energy_J_m2_(energy_J_m2) {}
   double energy_J_m2() const { return energy_J_m2_; }
@@ -58,9 +67,13 @@ class CohesiveZones {
   double dissipated_J() const;
   const std::vector<CohesiveTie>& ties() const { return ties_; }
 
-  // Checkpoint/restart, under "cohesive.*".
+  // q_stable of a tie (see above) for the particle masses and the step.
+  static double stable_unload_length(const CohesiveTie& tie, const std::vector<double>& mass_kg, double dt_s);
+
+  // Checkpoint/restart, under "cohesive.*". A checkpoint written before q_stable existed (four columns of tie
+  // scalars) gets it from the masses and the step of the restored solid.
   void save_state(StateArchive& a) const;
-  void restore_state(const StateArchive& a);
+  void restore_state(const StateArchive& a, const std::vector<double>& mass_kg, double dt_s);
 
  private:
   double energy_J_m2_;

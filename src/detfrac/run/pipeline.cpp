@@ -424,7 +424,6 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   sol.set_time_step(dt);
   if (restart) {
     if (fracture.breaker) fracture.breaker->restore_state(*restart);
-    if (fracture.cohesive) fracture.cohesive->restore_state(*restart);
     sol.restore_state(*restart);
   }
   const auto total_steps = static_cast<std::int64_t>(std::ceil(c.time.end_s / dt - 1e-9));

@@ -735,6 +735,7 @@ void Solid::insert_ties(const std::vector<Eigen::Vector3d>& f_before, const std:
     for (std::size_t a = 0; a < tie.particle.size(); ++a)
       tie.force_N[a] -= net * (mass_[static_cast<std::size_t>(tie.particle[a])] / m);
     tie.area_m2 = disc_area_m2(discs_[d].k, discs_[d].normal_ref);
+    tie.q_stable_m = fracture::CohesiveZones::stable_unload_length(tie, mass_, dt_);
     tie.link_begin = discs_[d].link_begin;
     tie.link_end = discs_[d].link_end;
     const bool holds = !tie.particle.empty();
@@ -906,6 +907,7 @@ void Solid::restore_state(const StateArchive& a) {
       vp_state_[i].T_K = scalars[i][2];
     }
   }
+  if (cohesive_) cohesive_->restore_state(a, mass_, dt_);
   if (breaker_) {
     // The fracture model restored the shape table: the float copies follow it, and the mass-scaling row
     // sums are those of the restored rows.

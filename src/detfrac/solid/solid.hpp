@@ -105,7 +105,8 @@ class Solid {
   void restore_last_good();
   // Checkpoint/restart (io/checkpoint.hpp): everything the next step reads, under "solid.*" (the fracture
   // model saves its own). restore_state needs a solid built from the same case and set-up, with fracture
-  // attached and the fracture model restored first; the run then continues as if never stopped (the same
+  // attached and the link breaker restored first (restore_state restores the cohesive ties itself, which need
+  // the restored masses and step); the run then continues as if never stopped (the same
   // numbers, bit for bit, on the same thread count).
   void save_state(StateArchive& a) const;
   void restore_state(const StateArchive& a);
