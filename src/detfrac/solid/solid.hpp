@@ -143,7 +143,7 @@ class Solid {
   // bound at what the step allows. Momentum is kept (v ← v m_old/m_new); the kinetic energy that removes is
   // booked in Energies::mass_scaling_J.
   void scale_masses(const std::vector<std::size_t>& rows, double step_reduction);
-  double gershgorin_row(std::size_t J) const;  // G_J at the current table (row sums of rows_ below)
+  double gershgorin_row(std::size_t J) const;  // G_J from the current table and row sums
   void row_sums(std::size_t I);                // Σ_K |∇N_K(X_I)| and Σ_K |δ_IK − N_K(X_I)| of row I
   // Ties for this step's discs from the force the rebuild removed, R = f_before − f_after (cohesive.hpp).
   void insert_ties(const std::vector<Eigen::Vector3d>& f_before, const std::vector<std::size_t>& rows);
