@@ -447,14 +447,7 @@ double Solid::gershgorin_row(std::size_t J) const {
 
 void Solid::scale_masses(const std::vector<std::size_t>& rows, double step_reduction) {
   const double allowed = step_reduction * step_reduction;
-  for (auto I : rows) {
-    row_sums(I);
-    // δF = δF_kin Fc: the row's stiffness grows with the square of the correction's largest stretch.
-    const double s = corrected_.empty() || !corrected_[I]
-                         ? 1.0
-                         : Eigen::JacobiSVD<Eigen::Matrix3d>(Fc_[I]).singularValues()(0);
-    row_stiffening_[I] = s * s;
-  }
+  for (auto I : rows) row_sums(I);  // row_stiffening_ was set with the corrections (handle_fracture)
   if (++scale_stamp_value_ == std::numeric_limits<std::int32_t>::max()) {
     std::fill(scale_stamp_.begin(), scale_stamp_.end(), 0);
     scale_stamp_value_ = 1;
@@ -653,6 +646,7 @@ void Solid::handle_fracture(PhaseTimers& timers) {
       if (shapes_.basis_terms[i] == 0 && breaker_->damage(i) < 1.0) screen_[i] = 2;
       Fc_[i].setIdentity();
       rc_[i].setZero();
+      row_stiffening_[i] = 1.0;
     } else {
       Fc_[i] = F_new.inverse() * F_[i];
       rc_[i] = cR_[i] / stab_c_ - r_new;
@@ -667,8 +661,12 @@ void Solid::handle_fracture(PhaseTimers& timers) {
         screen_[i] = 2;  // carries no stress from now on; handle_fracture cuts its links in the next step
         Fc_[i].setIdentity();
         rc_[i].setZero();
+        row_stiffening_[i] = 1.0;
       } else {
         correction_max_ = std::max(correction_max_, stretch);
+        // δF = δF_kin Fc: the row's stiffness grows with the square of the correction's largest stretch
+        // (scale_masses).
+        row_stiffening_[i] = sv(0) * sv(0);
       }
     }
     corrected_[i] = 1;
