@@ -18,6 +18,11 @@ Progress::Progress(std::string label, double t_end_s, double quiet_s)
       last_print_(start_) {}
 
 void Progress::update(double t_s, std::int64_t step) {
+  // Rates from the first call on: a restarted run starts at its checkpoint's time and step.
+  if (calls_ == 0) {
+    t0_s_ = t_s;
+    step0_ = step;
+  }
   if ((++calls_ & 63) != 0) return;
   const auto now = clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
@@ -28,8 +33,8 @@ void Progress::update(double t_s, std::int64_t step) {
   last_print_ = now;
   shown_ = true;
   const double frac = t_end_s_ > 0 ? t_s / t_end_s_ : 0.0;
-  const double rate = step / elapsed;
-  const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0.0;
+  const double rate = static_cast<double>(step - step0_) / elapsed;
+  const double eta = t_s > t0_s_ ? elapsed * (t_end_s_ - t_s) / (t_s - t0_s_) : 0.0;
   const std::string line = fmt::format("{} {:5.1f}%  t = {:.4g} s  step {}  {:.0f} steps/s  ETA {:.0f} s",
                                        label_, 100 * frac, t_s, step, rate, eta);
   if (tty_) {

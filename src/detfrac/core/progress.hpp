@@ -23,6 +23,8 @@ class Progress {
   bool shown_ = false;
   clock::time_point start_, last_print_;
   std::int64_t calls_ = 0;
+  double t0_s_ = 0;  // time and step at the first call
+  std::int64_t step0_ = 0;
 };
 
 }  // namespace detfrac
