@@ -8,6 +8,7 @@
 
 #include "detfrac/core/deck.hpp"
 #include "detfrac/core/errors.hpp"
+#include "detfrac/run/pipeline.hpp"
 
 using namespace detfrac;
 
@@ -195,4 +196,29 @@ TEST(DeckDoc, DocumentsEveryKey) {
 TEST(DeckDidYouMean, EditDistance) {
   EXPECT_EQ(deck::did_you_mean("lenght", {"length", "ends"}).value_or(""), "length");
   EXPECT_FALSE(deck::did_you_mean("zzzzzz", {"length", "ends"}).has_value());
+}
+
+// --restart's deck comparison (run::restart_new_keys): the resolved decks of the checkpoint and of the
+// continuing run must agree except in time.end, [output] and [provenance]; a key the checkpoint's build did
+// not have (here: its line removed from the saved deck) is accepted and reported; a changed value, or a key
+// the new build dropped, is refused.
+TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
+  const std::string now = deck::load_text("", "a.toml").resolved_toml;
+  EXPECT_EQ(run::restart_new_keys(now, now), std::vector<std::string>{});
+  const std::string later =
+      deck::load_text("", "a.toml", {"time.end=\"1 ms\"", "output.interval=\"3 us\""}).resolved_toml;
+  EXPECT_EQ(run::restart_new_keys(now, later), std::vector<std::string>{})
+      << "time.end and [output] are free";
+  // The checkpoint's build without fracture.erosion_temperature.
+  std::string older = now;
+  const auto k = older.find("\nerosion_temperature = ");
+  ASSERT_NE(k, std::string::npos);
+  older.erase(k, older.find('\n', k + 1) - k);
+  const auto added = run::restart_new_keys(older, now);
+  ASSERT_TRUE(added.has_value());
+  ASSERT_EQ(added->size(), 1u);
+  EXPECT_EQ(added->front().rfind("[fracture] erosion_temperature = ", 0), 0u) << added->front();
+  EXPECT_FALSE(run::restart_new_keys(now, older).has_value()) << "a key dropped by the new build";
+  const std::string changed = deck::load_text("", "a.toml", {"fracture.erosion=false"}).resolved_toml;
+  EXPECT_FALSE(run::restart_new_keys(now, changed).has_value()) << "a changed value";
 }

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <optional>
 #include <ostream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -172,7 +174,7 @@ namespace {
 // Point fields of one snapshot, in the order the deck lists them.
 struct Snapshot {
   std::vector<double> points, displacement, velocity, stress, effective, volume, layer, damage, temperature,
-      plastic, mass_ratio;
+      plastic, mass_ratio, eroded;
 };
 
 void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, const fs::path& dir,
@@ -192,6 +194,7 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
   sn.temperature.resize(n);
   sn.plastic.resize(n);
   sn.mass_ratio.resize(n);
+  sn.eroded.resize(n);
   const auto& x = sol.position();
   const auto& X = sol.reference();
   const auto& v = sol.velocity();
@@ -208,6 +211,7 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
     sn.temperature[i] = sol.temperature_K(i);
     sn.plastic[i] = sol.plastic_strain(i);
     sn.mass_ratio[i] = sol.mass_ratio(i);
+    sn.eroded[i] = sol.eroded(i) ? 1.0 : 0.0;
     sn.layer[i] = s.tube.layer[i];
   }
   std::vector<io::PointField> fields;
@@ -232,6 +236,8 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
       fields.push_back({f, 1, sn.plastic});
     else if (f == "mass_ratio")
       fields.push_back({f, 1, sn.mass_ratio});  // m / m0: the mass scaling near cracks
+    else if (f == "eroded")
+      fields.push_back({f, 1, sn.eroded});  // 1: failed material, cut loose (fracture.erosion)
   }
   io::write_vtu(dir / name, sn.points, fields, sol.time_s());
   pvd.add(sol.time_s(), name);
@@ -319,18 +325,27 @@ extern "C" void on_stop_signal(int sig) {
 
 // The resolved deck without what a restart may change: the header comment (version, git hash), time.end and
 // the [output] table (snapshot fields and interval, checkpoint interval: none of them changes the physics),
-// and [provenance] (a rebuilt binary may continue a run; run_case warns when the git hash differs).
-std::string restart_identity(const std::string& resolved_toml) {
+// and [provenance] (a rebuilt binary may continue a run; run_case warns when the git hash differs). One
+// "[section] key = value" line each.
+std::vector<std::string> restart_identity(const std::string& resolved_toml) {
   std::istringstream in(resolved_toml);
-  std::string line, section, out;
+  std::string line, section;
+  std::vector<std::string> out;
   while (std::getline(in, line)) {
     if (line.rfind('#', 0) == 0) continue;
-    if (line.rfind('[', 0) == 0) section = line;
+    if (line.rfind('[', 0) == 0) {
+      section = line;
+      continue;
+    }
     if (section == "[time]" && line.rfind("end =", 0) == 0) continue;
-    if (section == "[output]" || section == "[provenance]") continue;
-    out += line + "\n";
+    if (section == "[output]" || section == "[provenance]" || line.empty()) continue;
+    out.push_back(section + " " + line);
   }
   return out;
+}
+
+std::string line_key(const std::string& line) {
+  return line.substr(0, line.find(" = "));
 }
 
 // The git_hash line of the resolved deck's [provenance].
@@ -341,6 +356,16 @@ std::string restart_provenance(const std::string& resolved_toml) {
 }
 
 }  // namespace
+
+std::optional<std::vector<std::string>> restart_new_keys(const std::string& saved, const std::string& now) {
+  const auto a = restart_identity(saved), b = restart_identity(now);
+  std::set<std::string> saved_keys;
+  for (const auto& l : a) saved_keys.insert(line_key(l));
+  std::vector<std::string> kept, added;
+  for (const auto& l : b) (saved_keys.count(line_key(l)) ? kept : added).push_back(l);
+  if (kept != a) return std::nullopt;
+  return added;
+}
 
 int run_gas_only(const Case& c, const std::string& resolved_toml, const RunOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -391,13 +416,15 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   const solid::ProbeSet probes(c, s.tube.position_m, s.cyl, s.tube.volume_m3, s.support);
   const fs::path checkpoint_path = opt.out_dir / "checkpoint.h5";
   std::optional<StateArchive> restart;
+  std::vector<std::string> restart_added_keys;  // keys the checkpoint's build did not have
   if (opt.restart) {
     try {
       restart = io::read_checkpoint(checkpoint_path);
     } catch (const std::exception& e) {
       throw InputError(fmt::format("--restart: {} (run the case without --restart first)", e.what()));
     }
-    if (restart_identity(restart->get_text("run.resolved_toml")) != restart_identity(resolved_toml))
+    const auto new_keys = restart_new_keys(restart->get_text("run.resolved_toml"), resolved_toml);
+    if (!new_keys)
       throw InputError(
           fmt::format("--restart: the deck differs from the one {} was written with (only time.end and "
                       "the [output] keys may change); compare with {}",
@@ -406,6 +433,10 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
       spdlog::warn("--restart: {} was written by another build ({}); this is {}", checkpoint_path.string(),
                    restart_provenance(restart->get_text("run.resolved_toml")),
                    restart_provenance(resolved_toml));
+    restart_added_keys = *new_keys;
+    if (!new_keys->empty())
+      spdlog::warn("--restart: {} predates {} key(s), taken at these values from the restart on: {}",
+                   checkpoint_path.string(), new_keys->size(), fmt::join(*new_keys, "; "));
     const double t_restart = restart->get<double>("solid.times", 1, 5)[0];
     if (t_restart >= c.time.end_s - 1e-12)
       throw InputError(
@@ -612,6 +643,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   if (!failure.empty()) j["failed"] = failure;
   if (!stopped.empty()) j["stopped"] = stopped;
   if (restart) j["restarted"] = true;
+  if (!restart_added_keys.empty()) j["restart_added_keys"] = restart_added_keys;
   {
     double vsum = 0;
     for (double v : s.tube.volume_m3) vsum += v;
@@ -631,6 +663,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     sj["mass_kg"] = sol.mass_kg();
     sj["added_mass_kg"] = sol.added_mass_kg();  // time.max_step_reduction
     sj["mass_scaled_particles"] = sol.mass_scaled_particles();
+    sj["eroded_particles"] = sol.eroded_particles();  // fracture.erosion
     sj["linear_fallbacks"] = s.shapes.linear_fallbacks;
     sj["energy_error_max"] = energy_error_max;
     sj["load"] = load->describe();

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "detfrac/core/case.hpp"
 #include "detfrac/core/timer.hpp"
@@ -50,6 +52,12 @@ struct RunOptions {
   // Continue from out_dir/checkpoint.h5 (the deck must match it except time.end and the [output] keys).
   bool restart = false;
 };
+
+// --restart: compares the resolved deck a checkpoint was written with (`saved`) with this run's (`now`),
+// ignoring the header comments, time.end, [output] and [provenance]. Returns the lines ("[section] key =
+// value") of keys the checkpoint's build did not have yet, which a newer build may add (they take their
+// values from the restart on), or nullopt when the decks differ in anything else.
+std::optional<std::vector<std::string>> restart_new_keys(const std::string& saved, const std::string& now);
 
 // `detfrac run`: returns the exit code. The deck has been validated by the caller. With gas.only the
 // rigid-tube detonation alone runs (run_gas_only); with load.source = "gas" it runs before the solid.
