@@ -17,6 +17,7 @@
 //    average over cell-centred layers vanishes identically);
 //  * a particle left with no basis (linked only to its own column) is cut loose in the step after its
 //    rebuild;
+//  * erosion makes a particle past a failure limit stress-free and cuts it loose, and no other;
 //  * an intact tube pulled at one end severs in one circumferential crack where the reflected wave first
 //    passes the threshold, and nowhere else.
 #include <gtest/gtest.h>
@@ -566,4 +567,94 @@ TEST(Fracture, MassScalingKeepsTheStepStableAfterCracking) {
       "%.3f with the step shortened by 1.5 (added %.3g %%)\n",
       free.critical_ratio, free.step_ratio, held.critical_ratio, 100 * held.added_kg / held.damaged_kg,
       part.critical_ratio, 100 * part.added_kg / part.damaged_kg);
+}
+
+// Erosion (fracture.erosion): a particle whose material has certainly failed carries no stress from the step
+// it fails and is cut loose in the next; every other particle keeps its stress. Three limits, each tested on
+// a deformation that puts a known set of particles past it:
+//  * volume: an axial stretch λ(z) rising smoothly from 1 to 2.4 over 15-25 mm (F = diag(1, 1, λ) exactly,
+//    which the quadratic basis reproduces to O(λ'' h²)), elastic law: exactly the particles with det F = λ >
+//    2 erode (a band of ±0.05 around the limit, where the MLS error could decide, is left out of the count);
+//  * plastic strain, temperature: a sudden uniform 4 % axial stretch of the viscoplastic tube, limits a
+//    factor of two below and above what the first step produces (the rate law lets ε̄ ≈ 0.02 of the 4 % flow
+//    in one step; ΔT = χσε̄/(ρc_p) ≈ 3 K): all or none erode.
+namespace {
+double smoothstep(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * (3 - 2 * s);
+}
+}  // namespace
+
+TEST(Fracture, ErosionMakesFailedMaterialStressFreeAndCutsItLoose) {
+  std::vector<std::string> sets = kStretchedTube;
+  Sim sim(sets);
+  const auto& X = sim.setup.tube.position_m;
+  const std::size_t n = X.size();
+  // λ(z) = 1 + 1.4 S((z − 15 mm)/10 mm); x_z = ∫ λ dz.
+  auto lambda = [](double z) { return 1 + 1.4 * smoothstep((z - 0.015) / 0.010); };
+  std::vector<Eigen::Vector3d> x = sim.solid->reference();
+  for (auto& xi : x) {
+    const double z = xi.z();
+    double u = 0;  // ∫_0^z (λ − 1), by Simpson on fine sub-intervals
+    const int m = 400;
+    for (int k = 0; k < m; ++k) {
+      const double a = z * k / m, b = z * (k + 1) / m;
+      u += (b - a) / 6 * (lambda(a) - 1 + 4 * (lambda(0.5 * (a + b)) - 1) + lambda(b) - 1);
+    }
+    xi.z() = z + u;
+  }
+  sim.solid->set_positions(x);
+  sim.solid->step(sim.timers);
+  int over = 0, under = 0, wrong = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double l = lambda(X[i].z());
+    if (std::abs(l - 2.0) < 0.05) continue;
+    const bool should = l > 2.0;
+    over += should;
+    under += !should;
+    wrong += sim.solid->eroded(i) != should;
+    if (sim.solid->eroded(i)) EXPECT_EQ(sim.solid->cauchy_stress(i).norm(), 0.0);
+  }
+  ASSERT_GT(over, 50);
+  ASSERT_GT(under, 50);
+  EXPECT_EQ(wrong, 0) << "particles eroded against the volume limit";
+  sim.solid->step(sim.timers);
+  for (std::size_t i = 0; i < n; ++i)
+    if (sim.solid->eroded(i)) EXPECT_EQ(sim.breaker->damage(i), 1.0) << "an eroded particle kept links";
+  for (int k = 0; k < 20; ++k) sim.solid->step(sim.timers);
+  bool finite = true;
+  for (const auto& v : sim.solid->velocity()) finite = finite && v.allFinite();
+  EXPECT_TRUE(finite);
+  std::printf("erosion, volume limit 2: %lld eroded (%d past the limit, %d below, %d wrong)\n",
+              static_cast<long long>(sim.solid->eroded_particles()), over, under, wrong);
+
+  // The viscoplastic limits.
+  auto eroded_after_stretch = [&](const std::string& key, const std::string& value) {
+    std::vector<std::string> vp = kStretchedTube;
+    vp.push_back("material.model=\"thermo_viscoplastic\"");
+    vp.push_back(key + "=" + value);
+    Sim s(vp);
+    std::vector<Eigen::Vector3d> y = s.solid->reference();
+    for (auto& yi : y) yi.z() *= 1.04;
+    // F_committed stays the reference one: the first step carries the whole stretch plastically.
+    s.solid->set_positions(y);
+    s.solid->step(s.timers);
+    double eqps = 0, dT = 0;
+    for (std::size_t i = 0; i < s.solid->size(); ++i) {
+      eqps = std::max(eqps, s.solid->plastic_strain(i));
+      dT = std::max(dT, s.solid->temperature_K(i) - 295);
+    }
+    std::printf("  %s = %s: %lld of %zu eroded (largest eps_p %.4f, dT %.2f K)\n", key.c_str(), value.c_str(),
+                static_cast<long long>(s.solid->eroded_particles()), s.solid->size(), eqps, dT);
+    // Cut loose, an eroded particle's own row is N = δ (F = I, a jump from its committed F): it must stay
+    // out of the material update rather than fail in it.
+    const auto eroded = s.solid->eroded_particles();
+    for (int k = 0; k < 20; ++k) EXPECT_NO_THROW(s.solid->step(s.timers));
+    return std::pair{eroded, static_cast<std::int64_t>(s.solid->size())};
+  };
+  const auto [e_low, n_vp] = eroded_after_stretch("fracture.erosion_plastic_strain", "0.01");
+  EXPECT_EQ(e_low, n_vp) << "every particle is past a plastic-strain limit of 0.01";
+  EXPECT_EQ(eroded_after_stretch("fracture.erosion_plastic_strain", "0.04").first, 0);
+  EXPECT_EQ(eroded_after_stretch("fracture.erosion_temperature", "\"296.5 K\"").first, n_vp);
+  EXPECT_EQ(eroded_after_stretch("fracture.erosion_temperature", "\"301 K\"").first, 0);
 }

@@ -104,6 +104,9 @@ struct Case {
     double threshold_factor;
     double critical_plastic_strain;
     double energy_J_m2;  // G_c of the cohesive law; 0: links break at once (the paper)
+    // Erosion: a particle whose material has certainly failed carries no stress and is cut loose (Solid).
+    bool erosion;
+    double erosion_plastic_strain, erosion_volume_ratio, erosion_temperature_K;
   } fracture{};
 
   struct {

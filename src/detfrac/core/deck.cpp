@@ -113,8 +113,8 @@ KeySpec string(std::string path, std::string def, std::string doc,
 }
 
 const std::vector<std::string> kOutputFields = {
-    "displacement",   "velocity",         "stress", "damage", "temperature",
-    "plastic_strain", "effective_stress", "volume", "layer",  "mass_ratio"};
+    "displacement",     "velocity", "stress", "damage",     "temperature", "plastic_strain",
+    "effective_stress", "volume",   "layer",  "mass_ratio", "eroded"};
 const std::vector<std::string> kProbeQuantities = {"hoop_strain",     "axial_strain", "radial_displacement",
                                                    "pressure",        "temperature",  "plastic_strain",
                                                    "effective_stress"};
@@ -358,6 +358,26 @@ std::vector<KeySpec> build_schema() {
       "as the crack opens, dissipating G_c per unit crack area. 0: links break at once and release their "
       "force (the paper). 6061-T6 thin sheet: 10-30 kJ/m^2 (methods.md §5).",
       [](Case& c, double v) { c.fracture.energy_J_m2 = v; }));
+  s.push_back(boolean(
+      "fracture.erosion", "true",
+      "Erode a particle whose material has certainly failed (any of the three limits below): it carries no "
+      "stress from then on and loses its remaining links, as a fragment. Without it, particles left between "
+      "opened cracks keep a full basis at det F up to 10 and plastic strains of 4, and their forces threw "
+      "their neighbours out at 8-18 km/s (docs/validation.md). Reported as `solid.eroded_particles`.",
+      [](Case& c, bool v) { c.fracture.erosion = v; }));
+  s.push_back(real("fracture.erosion_plastic_strain", "1.0", left_open(0.0, 100.0),
+                   "Erosion limit on the equivalent plastic strain. 1.0 lies above the Johnson-Cook failure "
+                   "strain of 6061-T6 at every stress triaxiality >= 0 (0.47 in uniaxial tension, 0.68 in "
+                   "shear; Lesuer 2000, UCRL-JC-134118) and above the true strain at fracture from its "
+                   "reduction of area.",
+                   [](Case& c, double v) { c.fracture.erosion_plastic_strain = v; }));
+  s.push_back(real("fracture.erosion_volume_ratio", "2.0", left_open(1.0, 100.0),
+                   "Erosion limit on the volume ratio: det F > r or det F < 1/r (a metal's volume changes by "
+                   "p/K, under 1 % at any pressure of this problem).",
+                   [](Case& c, double v) { c.fracture.erosion_volume_ratio = v; }));
+  s.push_back(quantity("fracture.erosion_temperature", temperature(), "\"855 K\"", positive(),
+                       "Erosion limit on the temperature: the solidus of 6061 (582 C, ASM Handbook vol. 2).",
+                       [](Case& c, double v) { c.fracture.erosion_temperature_K = v; }));
   // [gas]
   s.push_back(enumeration("gas.solver", {"particles", "finite_volume"}, "particles",
                           "Rigid-tube detonation solver: meshfree Lagrangian particles (the paper's) or "

@@ -251,7 +251,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
   const std::size_t n = x.size();
   const auto& off = nbrs_.offset;
   const auto& idx = nbrs_.index;
-  std::int64_t bad = -1;
+  std::int64_t bad = -1, eroded_now = 0;
   double energy = 0;
   {
     std::optional<PhaseTimers::Scope> s;
@@ -260,7 +260,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
     {
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) u_[i] << x[i] - X_[i], 0.0;
-#pragma omp for schedule(static) reduction(+ : energy)
+#pragma omp for schedule(static) reduction(+ : energy, eroded_now)
       for (std::size_t i = 0; i < n; ++i) {
         Eigen::Matrix3d F;
         Eigen::Vector3d r;
@@ -273,7 +273,10 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
         Eigen::Matrix3d P;
         bool ok = true;
         double psi = 0;
-        if (!vp_ || mode == Mode::elastic_probe) {
+        const bool gone = !eroded_.empty() && eroded_[i];  // failed material: no stress, no update
+        if (gone) {
+          P.setZero();
+        } else if (!vp_ || mode == Mode::elastic_probe) {
           ok = law_.first_piola(F, P);
           if (ok) psi = law_.energy_density(F);
         } else if (mode == Mode::advance) {
@@ -288,7 +291,13 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
           ok = F.determinant() > 0;
           if (ok) P = vp_state_[i].tau * F.inverse().transpose();
         }
-        if (breaker_ && screen_[i] == 2) {
+        if (!eroded_.empty() && mode == Mode::advance && !gone && ok && erodes(i, F)) {
+          eroded_[i] = 1;  // a fragment from now on
+          screen_[i] = 2;
+          ++eroded_now;
+          P.setZero();
+          psi = 0;
+        } else if (breaker_ && screen_[i] == 2) {
           P.setZero();  // a fragment waiting to be cut loose (handle_fracture)
           psi = 0;
           ok = true;
@@ -326,6 +335,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
     }
   }
   strain_energy_ = energy;
+  eroded_count_ += eroded_now;
   if (bad >= 0) {
     const auto i = static_cast<std::size_t>(bad);
     throw NumericalError(
@@ -406,6 +416,7 @@ void Solid::attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZo
       std::sqrt(case_.material.youngs_modulus_Pa / (2 * (1 + nu) * case_.material.density_kg_m3));
   rayleigh_m_s_ = c_s * (0.862 + 1.14 * nu) / (1 + nu);
   forces_current_ = false;
+  if (breaker && case_.fracture.erosion) eroded_.assign(x_.size(), 0);
   if (breaker) {
     const std::size_t n = x_.size();
     const double E = case_.material.youngs_modulus_Pa;
@@ -419,6 +430,14 @@ void Solid::attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZo
     for (std::size_t j = 0; j < n; ++j) gersh0_[j] = gershgorin_row(j);
     scale_stamp_.assign(n, 0);
   }
+}
+
+bool Solid::erodes(std::size_t i, const Eigen::Matrix3d& F) const {
+  const auto& f = case_.fracture;
+  const double J = F.determinant();
+  if (!(J < f.erosion_volume_ratio && J * f.erosion_volume_ratio > 1)) return true;
+  return vp_ &&
+         (vp_state_[i].eqps >= f.erosion_plastic_strain || vp_state_[i].T_K >= f.erosion_temperature_K);
 }
 
 void Solid::row_sums(std::size_t I) {
@@ -839,6 +858,7 @@ void Solid::state_arrays(Self& self, F&& f) {
     f("solid.Fc", self.Fc_);
     f("solid.rc", self.rc_);
     f("solid.row_stiffening", self.row_stiffening_);
+    if (!self.eroded_.empty()) f("solid.eroded", self.eroded_);
   }
 }
 
@@ -891,8 +911,11 @@ void Solid::restore_state(const StateArchive& a) {
   state_arrays(*this, [&](const char* name, auto& v) {
     const bool lazy = std::string_view(name) == "solid.corrected" || std::string_view(name) == "solid.Fc" ||
                       std::string_view(name) == "solid.rc";
+    // A checkpoint written before erosion existed has no eroded particles.
+    if (std::string_view(name) == "solid.eroded" && !a.has(name)) return;
     a.get_array(name, v, lazy ? StateArchive::kAnyRows : n);
   });
+  eroded_count_ = std::count(eroded_.begin(), eroded_.end(), std::uint8_t{1});
   if (vp_) {
     std::vector<Eigen::Matrix3d> tau;
     std::vector<Eigen::Vector3d> scalars;

@@ -87,6 +87,9 @@ class Solid {
   // Mass added by selective mass scaling (time.max_step_reduction) so far, and on how many particles.
   double added_mass_kg() const { return added_mass_kg_; }
   std::int64_t mass_scaled_particles() const { return mass_scaled_; }
+  // Particles eroded so far (fracture.erosion): failed material, stress-free and cut loose.
+  std::int64_t eroded_particles() const { return eroded_count_; }
+  bool eroded(std::size_t i) const { return !eroded_.empty() && eroded_[i] != 0; }
   double mass_ratio(std::size_t i) const { return mass0_.empty() ? 1.0 : mass_[i] / mass0_[i]; }  // m / m0
   // Material state at each particle: temperature (T0 for the elastic law), equivalent plastic strain and
   // effective (von Mises) Cauchy stress.
@@ -145,6 +148,11 @@ class Solid {
   void scale_masses(const std::vector<std::size_t>& rows, double step_reduction);
   double gershgorin_row(std::size_t J) const;  // G_J from the current table and row sums
   void row_sums(std::size_t I);                // Σ_K |∇N_K(X_I)| and Σ_K |δ_IK − N_K(X_I)| of row I
+  // Whether particle i's material has certainly failed at F (fracture.erosion_*): det F outside [1/r, r],
+  // ε̄ or T past its limit. Such a particle is eroded: stress-free, and cut loose by handle_fracture. (A
+  // particle left between opened cracks keeps a full basis; at det F of 10 and ε̄ of 4 its stress
+  // τ F⁻ᵀ reached 4e11 Pa and threw its neighbours out at 8-18 km/s: docs/validation.md.)
+  bool erodes(std::size_t i, const Eigen::Matrix3d& F) const;
   // Ties for this step's discs from the force the rebuild removed, R = f_before − f_after (cohesive.hpp).
   void insert_ties(const std::vector<Eigen::Vector3d>& f_before, const std::vector<std::size_t>& rows);
   void cohesive_forces();  // f_coh_ at x_, and separation of the links of ties that opened
@@ -231,7 +239,9 @@ class Solid {
   double fracture_threshold_Pa_ = 0, critical_plastic_strain_ = 0;
   double screen_Pa_ = -1;  // < 0: no screening in the kinematics loop
   double rayleigh_m_s_ = 0, dilatational_m_s_ = 0, spacing_m_ = 0;
-  std::vector<std::uint8_t> screen_;  // per particle: the criterion may hold
+  std::vector<std::uint8_t> screen_;  // per particle: the criterion may hold (2: cut loose in the next step)
+  std::vector<std::uint8_t> eroded_;  // per particle (fracture.erosion; empty without it)
+  std::int64_t eroded_count_ = 0;
   // Columns through the wall (fracture.stress = through_thickness): the particles of one lattice site
   // (θ, z), all layers, as CSR; column_of_[i] is i's column.
   std::vector<std::int32_t> column_of_, column_offset_, column_member_;
