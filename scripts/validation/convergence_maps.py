@@ -2,7 +2,7 @@
 """convergence_maps.py — the crack maps of several runs of one Chao case at different resolutions, side by
 side on the same axes (docs/validation.md, convergence study): the broken links of crack_map.csv separated by
 T_S, unrolled (angle from the notch line against z, reference configuration), coloured by the time they broke,
-zoomed on the notch and one notch length either side of it.
+zoomed on the notch and one notch length either side of it (wider if a crack runs farther).
 
     /usr/bin/python3 scripts/validation/convergence_maps.py OUT_DIR [OUT_DIR ...] --out PNG [--until T_S]
 
@@ -43,8 +43,10 @@ def main(argv):
         keep = cm["t"] <= t_end
         runs.append((o, info, {k: v[keep] for k, v in cm.items()}, metrics(o, until)))
     info0 = runs[0][1]
-    zlo = info0["zc"] - 1.5 * info0["ln"] - 0.03
-    zhi = info0["zc"] + 1.5 * info0["ln"] + 0.03
+    # The notch and one notch length either side, widened to every run's broken links.
+    z_all = np.concatenate([cm["z"] for _, _, cm, _ in runs] + [np.array([info0["zc"]])])
+    zlo = min(info0["zc"] - 1.5 * info0["ln"], float(z_all.min())) - 0.01
+    zhi = max(info0["zc"] + 1.5 * info0["ln"], float(z_all.max())) + 0.01
     t_all = np.concatenate([cm["t"] for _, _, cm, _ in runs if len(cm["t"])] or [np.zeros(1)])
     vmin, vmax = 1e6 * float(t_all.min()), 1e6 * float(t_all.max())
     if vmax <= vmin:
