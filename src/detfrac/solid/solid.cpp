@@ -252,7 +252,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
   const auto& off = nbrs_.offset;
   const auto& idx = nbrs_.index;
   std::int64_t bad = -1, eroded_now = 0;
-  double energy = 0;
+  double energy = 0, eroded_J = 0;
   {
     std::optional<PhaseTimers::Scope> s;
     if (timers) s.emplace(*timers, "kinematics+material");
@@ -260,7 +260,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
     {
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) u_[i] << x[i] - X_[i], 0.0;
-#pragma omp for schedule(static) reduction(+ : energy, eroded_now)
+#pragma omp for schedule(static) reduction(+ : energy, eroded_now, eroded_J)
       for (std::size_t i = 0; i < n; ++i) {
         Eigen::Matrix3d F;
         Eigen::Vector3d r;
@@ -295,6 +295,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
           eroded_[i] = 1;  // a fragment from now on
           screen_[i] = 2;
           ++eroded_now;
+          eroded_J += volume_[i] * psi;  // its stored energy leaves the body: released, like broken links'
           P.setZero();
           psi = 0;
         } else if (breaker_ && screen_[i] == 2) {
@@ -336,6 +337,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
   }
   strain_energy_ = energy;
   eroded_count_ += eroded_now;
+  eroded_J_ = eroded_J;
   if (bad >= 0) {
     const auto i = static_cast<std::size_t>(bad);
     throw NumericalError(
@@ -991,6 +993,8 @@ void Solid::step(PhaseTimers& timers) {
   t_ += dt;
   ++steps_;
   compute_forces(x_, t_, f_int_, f_ext_, &timers);
+  // (An erosion in set_positions, before the first step, precedes the energy baseline and is not booked.)
+  if (energy_.hyperelastic) energy_.fracture_J += eroded_J_;
   if (breaker_) handle_fracture(timers);
   if (ties) {
     auto s = timers.scope("fracture");

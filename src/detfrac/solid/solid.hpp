@@ -242,6 +242,7 @@ class Solid {
   std::vector<std::uint8_t> screen_;  // per particle: the criterion may hold (2: cut loose in the next step)
   std::vector<std::uint8_t> eroded_;  // per particle (fracture.erosion; empty without it)
   std::int64_t eroded_count_ = 0;
+  double eroded_J_ = 0;  // stored energy of the particles eroded in the last compute_forces (hyperelastic)
   // Columns through the wall (fracture.stress = through_thickness): the particles of one lattice site
   // (θ, z), all layers, as CSR; column_of_[i] is i's column.
   std::vector<std::int32_t> column_of_, column_offset_, column_member_;
