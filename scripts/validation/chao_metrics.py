@@ -22,7 +22,9 @@ Definitions (in the reference configuration, angles from the notch line in [-180
   * branched: that side's links reach at least BRANCH_DEG from the notch line on both sides of it
     (a crack that turns one way is helical; one that runs both ways has bifurcated);
   * severed: summary.json severed_upstream / severed_downstream (no chain of unbroken links from the wall
-    behind the notch to that end ring).
+    behind the notch to that end ring); in brackets in the table, the ligament: the fewest particles whose
+    removal would sever that side (summary.json ligament_particles_*, out of ligament_back_particles, the
+    size of the set behind the notch, which an uncracked side keeps).
 """
 import json
 import math
@@ -76,6 +78,11 @@ def metrics(out, until_s=None):
         "severed_upstream": bool(fr.get("severed_upstream", False)),
         "severed_downstream": bool(fr.get("severed_downstream", False)),
         "free_particles": fr.get("free_particles", 0),
+        # The narrowest ligament left between the wall behind the notch and each end, in particles (summary.json;
+        # 0 = severed, ligament_back_particles = that side untouched); None from runs before it was reported.
+        "ligament_upstream": fr.get("ligament_particles_upstream"),
+        "ligament_downstream": fr.get("ligament_particles_downstream"),
+        "ligament_back": fr.get("ligament_back_particles"),
     }
     t_front = front_at_notch_s(summary, info, out)
     res["front_at_notch_s"] = t_front
@@ -126,6 +133,11 @@ def yn(b):
     return "yes" if b else "no"
 
 
+def severed_cell(r, side):
+    lig = r.get(f"ligament_{side}")
+    return yn(r[f"severed_{side}"]) + ("" if lig is None or r[f"severed_{side}"] else f" ({lig}/{r['ligament_back']})")
+
+
 def row(r):
     us = r["first_break_after_front_s"]
     return (f"| {r['case']} | {r['nodes']:,} | {1e3 * r['notch_length_m']:.1f} | "
@@ -133,13 +145,13 @@ def row(r):
             f"{1e3 * r['upstream']['axial_length_m']:.0f} / {1e3 * r['downstream']['axial_length_m']:.0f} | "
             f"{r['upstream']['circumferential_extent_deg']:.0f} / {r['downstream']['circumferential_extent_deg']:.0f} | "
             f"{yn(r['upstream']['branched'])} / {yn(r['downstream']['branched'])} | "
-            f"{yn(r['severed_upstream'])} / {yn(r['severed_downstream'])} | "
+            f"{severed_cell(r, 'upstream')} / {severed_cell(r, 'downstream')} | "
             f"{r['tip_speed_upstream_m_s']:.0f} / {r['tip_speed_downstream_m_s']:.0f} | "
             f"{r['wall_s']:.0f} | {r['node_steps_per_s'] / 1e6:.2f} |")
 
 
 HEADER = ("| run | particles | notch (mm) | first break after the front (µs) | axial crack past the notch, up / down (mm) "
-          "| circumferential extent, up / down (°) | branched, up / down | severed, up / down | mean tip speed, "
+          "| circumferential extent, up / down (°) | branched, up / down | severed, up / down (ligament, particles) | mean tip speed, "
           "up / down (m/s) | wall (s) | node-steps/s (M) |\n|---|---|---|---|---|---|---|---|---|---|---|")
 
 

@@ -19,7 +19,9 @@
 //    rebuild;
 //  * erosion makes a particle past a failure limit stress-free and cuts it loose, and no other;
 //  * an intact tube pulled at one end severs in one circumferential crack where the reflected wave first
-//    passes the threshold, and nowhere else.
+//    passes the threshold, and nowhere else;
+//  * the ligament (the fewest particles whose removal severs two sets, Menger) is exactly the number of
+//    particles left bridging a cut, and 0 exactly when severed.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -613,14 +615,18 @@ TEST(Fracture, ErosionMakesFailedMaterialStressFreeAndCutsItLoose) {
     over += should;
     under += !should;
     wrong += sim.solid->eroded(i) != should;
-    if (sim.solid->eroded(i)) EXPECT_EQ(sim.solid->cauchy_stress(i).norm(), 0.0);
+    if (sim.solid->eroded(i)) {
+      EXPECT_EQ(sim.solid->cauchy_stress(i).norm(), 0.0);
+    }
   }
   ASSERT_GT(over, 50);
   ASSERT_GT(under, 50);
   EXPECT_EQ(wrong, 0) << "particles eroded against the volume limit";
   sim.solid->step(sim.timers);
   for (std::size_t i = 0; i < n; ++i)
-    if (sim.solid->eroded(i)) EXPECT_EQ(sim.breaker->damage(i), 1.0) << "an eroded particle kept links";
+    if (sim.solid->eroded(i)) {
+      EXPECT_EQ(sim.breaker->damage(i), 1.0) << "an eroded particle kept links";
+    }
   for (int k = 0; k < 20; ++k) sim.solid->step(sim.timers);
   bool finite = true;
   for (const auto& v : sim.solid->velocity()) finite = finite && v.allFinite();
@@ -657,4 +663,51 @@ TEST(Fracture, ErosionMakesFailedMaterialStressFreeAndCutsItLoose) {
   EXPECT_EQ(eroded_after_stretch("fracture.erosion_plastic_strain", "0.04").first, 0);
   EXPECT_EQ(eroded_after_stretch("fracture.erosion_temperature", "\"296.5 K\"").first, n_vp);
   EXPECT_EQ(eroded_after_stretch("fracture.erosion_temperature", "\"301 K\"").first, 0);
+}
+
+TEST(Fracture, LigamentCountsTheParticlesStillHoldingTheEndsTogether) {
+  // Menger's theorem made exact on the lattice: cut loose every particle of two neighbouring rings except k
+  // of them, far apart round the tube. No link reaches over two rings (support 2.5 spacings < 3), so every
+  // chain from one end to the other passes one of the k, and each of them carries one: the ligament is k,
+  // 0 exactly when severed. The intact tube: one chain per particle of the end ring (its axial column).
+  Sim sim(pulled(1.0, "1 us"));
+  const auto& tube = sim.setup.tube;
+  const auto& X = tube.position_m;
+  auto& br = *sim.breaker;
+  ASSERT_EQ(tube.upstream_end.size(), tube.downstream_end.size());
+  EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end),
+            static_cast<std::int64_t>(tube.upstream_end.size()))
+      << "intact: one chain along each column";
+  const double dz = tube.lattice.dz_m;
+  const double z0 = X[static_cast<std::size_t>(tube.upstream_end[0])].z();
+  const double z_mid =
+      z0 + dz * std::round(0.5 * (sim.c().tube.length_m - 2 * z0) / dz);  // a ring near mid-length
+  std::vector<std::size_t> ring, keep;
+  for (std::size_t i = 0; i < X.size(); ++i)
+    if (X[i].z() > z_mid - 0.5 * dz && X[i].z() < z_mid + 1.5 * dz) ring.push_back(i);
+  ASSERT_EQ(ring.size(), 2 * tube.upstream_end.size()) << "two whole rings";
+  // Up to three particles of the first ring, on the mid layer, 120° apart.
+  const double r_mid = sim.c().tube.mean_radius_m();
+  for (double th_deg : {0.0, 120.0, 240.0}) {
+    std::size_t best = ring[0];
+    double d_best = 1e9;
+    for (auto i : ring) {
+      if (X[i].z() > z_mid + 0.5 * dz) continue;
+      const Eigen::Vector3d want(r_mid * std::cos(th_deg * std::numbers::pi / 180),
+                                 r_mid * std::sin(th_deg * std::numbers::pi / 180), X[i].z());
+      if ((X[i] - want).norm() < d_best) d_best = (X[i] - want).norm(), best = i;
+    }
+    keep.push_back(best);
+  }
+  for (std::size_t k = keep.size() + 1; k-- > 0;) {
+    for (auto i : ring)
+      if (std::find(keep.begin(), keep.begin() + static_cast<std::ptrdiff_t>(k), i) ==
+          keep.begin() + static_cast<std::ptrdiff_t>(k))
+        br.cut_loose(i, 0.0);
+    EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end), static_cast<std::int64_t>(k))
+        << k << " particles left across the cut";
+    EXPECT_EQ(br.severed(tube.upstream_end, tube.downstream_end), k == 0);
+    EXPECT_EQ(br.ligament_particles(tube.downstream_end, tube.upstream_end), static_cast<std::int64_t>(k))
+        << "symmetric";
+  }
 }

@@ -206,6 +206,76 @@ bool LinkBreaker::severed(const std::vector<std::int32_t>& end_a,
   return true;
 }
 
+std::int64_t LinkBreaker::ligament_particles(const std::vector<std::int32_t>& end_a,
+                                             const std::vector<std::int32_t>& end_b) const {
+  // Residual graph: node 2i = particle i's entry, 2i + 1 its exit (the unit arc between them makes the
+  // paths particle-disjoint); a joining link i-j gives exit(i) -> entry(j) and exit(j) -> entry(i); S and T
+  // join the two sets. Arcs are stored in pairs (arc ^ 1 is the reverse), capacities 0/1.
+  const std::size_t n = nbrs_.rows();
+  const auto S = static_cast<std::int32_t>(2 * n), T = S + 1;
+  std::vector<std::int32_t> from, to;
+  std::vector<std::uint8_t> cap;
+  auto arc = [&](std::int32_t u, std::int32_t v) {
+    from.push_back(u), to.push_back(v), cap.push_back(1);
+    from.push_back(v), to.push_back(u), cap.push_back(0);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    arc(static_cast<std::int32_t>(2 * i), static_cast<std::int32_t>(2 * i + 1));
+  auto join = [&](std::int32_t i, std::int32_t j) {
+    arc(2 * i + 1, 2 * j);
+    arc(2 * j + 1, 2 * i);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto e = nbrs_.offset[i]; e < nbrs_.offset[i + 1]; ++e) {
+      const auto j = nbrs_.index[static_cast<std::size_t>(e)];
+      if (static_cast<std::size_t>(j) > i && alive_[static_cast<std::size_t>(e)])
+        join(static_cast<std::int32_t>(i), j);
+    }
+  for (const auto& l : broken_)
+    if (!std::isfinite(l.separated_s)) join(l.a, l.b);
+  for (auto a : end_a) arc(S, 2 * a);
+  for (auto b : end_b) arc(2 * b + 1, T);
+  // Adjacency (CSR over the arcs by tail).
+  const std::size_t nodes = 2 * n + 2;
+  std::vector<std::int64_t> head(nodes + 1, 0);
+  for (auto u : from) ++head[static_cast<std::size_t>(u) + 1];
+  for (std::size_t u = 0; u < nodes; ++u) head[u + 1] += head[u];
+  std::vector<std::int32_t> out(from.size());
+  {
+    auto fill = head;
+    for (std::size_t k = 0; k < from.size(); ++k)
+      out[static_cast<std::size_t>(fill[static_cast<std::size_t>(from[k])]++)] = static_cast<std::int32_t>(k);
+  }
+  std::vector<std::int32_t> via(nodes), queue;
+  queue.reserve(nodes);
+  std::int64_t paths = 0;
+  for (;;) {
+    std::fill(via.begin(), via.end(), -1);
+    queue.clear();
+    queue.push_back(S);
+    via[static_cast<std::size_t>(S)] = -2;
+    for (std::size_t q = 0; q < queue.size() && via[static_cast<std::size_t>(T)] == -1; ++q) {
+      const auto u = static_cast<std::size_t>(queue[q]);
+      for (auto e = head[u]; e < head[u + 1]; ++e) {
+        const auto k = static_cast<std::size_t>(out[static_cast<std::size_t>(e)]);
+        const auto v = static_cast<std::size_t>(to[k]);
+        if (cap[k] && via[v] == -1) {
+          via[v] = static_cast<std::int32_t>(k);
+          queue.push_back(static_cast<std::int32_t>(v));
+        }
+      }
+    }
+    if (via[static_cast<std::size_t>(T)] == -1) return paths;
+    for (auto v = T; v != S;) {
+      const auto k = static_cast<std::size_t>(via[static_cast<std::size_t>(v)]);
+      cap[k] = 0;
+      cap[k ^ 1] = 1;
+      v = from[k];
+    }
+    ++paths;
+  }
+}
+
 std::vector<Crack> LinkBreaker::cracks() const {
   UnionFind uf(nbrs_.rows());
   for (const auto& l : broken_)

@@ -105,6 +105,12 @@ class LinkBreaker {
   // True when no chain of unbroken (or cut but not yet separated) links joins a particle of `end_a` to one of
   // `end_b`.
   bool severed(const std::vector<std::int32_t>& end_a, const std::vector<std::int32_t>& end_b) const;
+  // How far from severed: the largest number of chains of joining links (as severed() counts them) from
+  // `end_a` to `end_b` that share no particle; by Menger's theorem, the fewest particles whose removal would
+  // sever the two. 0 exactly when severed(); never more than the smaller of the two sets. Augmenting paths on
+  // the particle graph split into in/out nodes (unit capacities): O(answer × links).
+  std::int64_t ligament_particles(const std::vector<std::int32_t>& end_a,
+                                  const std::vector<std::int32_t>& end_b) const;
   std::vector<Crack> cracks() const;  // of separated links, with their separation times
 
   // Checkpoint/restart: the links, cracks and every rebuilt row of the shape table, under "fracture.*".

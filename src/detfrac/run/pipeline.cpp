@@ -278,6 +278,11 @@ void add_fracture_summary(const Case& c, const FractureModel& f, const solid::So
     }
     fj["severed_upstream"] = br.severed(s.tube.upstream_end, back);
     fj["severed_downstream"] = br.severed(back, s.tube.downstream_end);
+    // How near each side is to severed: the narrowest ligament still holding the wall behind the notch to
+    // that end, in particles (0 = severed; at most the back set's size, which an unbroken side reaches).
+    fj["ligament_back_particles"] = back.size();
+    fj["ligament_particles_upstream"] = br.ligament_particles(s.tube.upstream_end, back);
+    fj["ligament_particles_downstream"] = br.ligament_particles(back, s.tube.downstream_end);
   }
   fj["first_break_time_s"] = std::isfinite(first) ? nlohmann::ordered_json(first) : nlohmann::ordered_json();
   fj["rayleigh_speed_m_s"] = sol.rayleigh_speed_m_s();
