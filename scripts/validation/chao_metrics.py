@@ -23,8 +23,8 @@ Definitions (in the reference configuration, angles from the notch line in [-180
     (a crack that turns one way is helical; one that runs both ways has bifurcated);
   * severed: summary.json severed_upstream / severed_downstream (no chain of unbroken links from the wall
     behind the notch to that end ring); in brackets in the table, the ligament: the fewest particles whose
-    removal would sever that side (summary.json ligament_particles_*, out of ligament_back_particles, the
-    size of the set behind the notch, which an uncracked side keeps).
+    removal would sever that side (summary.json ligament_particles_*), of its value on the uncracked tube
+    (ligament_intact_particles_*).
 """
 import json
 import math
@@ -78,11 +78,12 @@ def metrics(out, until_s=None):
         "severed_upstream": bool(fr.get("severed_upstream", False)),
         "severed_downstream": bool(fr.get("severed_downstream", False)),
         "free_particles": fr.get("free_particles", 0),
-        # The narrowest ligament left between the wall behind the notch and each end, in particles (summary.json;
-        # 0 = severed, ligament_back_particles = that side untouched); None from runs before it was reported.
+        # The narrowest ligament left between the wall behind the notch and each end, in particles, and its value
+        # on the uncracked tube (summary.json; 0 = severed); None from runs before it was reported.
         "ligament_upstream": fr.get("ligament_particles_upstream"),
         "ligament_downstream": fr.get("ligament_particles_downstream"),
-        "ligament_back": fr.get("ligament_back_particles"),
+        "ligament_intact_upstream": fr.get("ligament_intact_particles_upstream"),
+        "ligament_intact_downstream": fr.get("ligament_intact_particles_downstream"),
     }
     t_front = front_at_notch_s(summary, info, out)
     res["front_at_notch_s"] = t_front
@@ -135,7 +136,9 @@ def yn(b):
 
 def severed_cell(r, side):
     lig = r.get(f"ligament_{side}")
-    return yn(r[f"severed_{side}"]) + ("" if lig is None or r[f"severed_{side}"] else f" ({lig}/{r['ligament_back']})")
+    if lig is None or r[f"severed_{side}"]:
+        return yn(r[f"severed_{side}"])
+    return f"no ({lig} of {r[f'ligament_intact_{side}']})"
 
 
 def row(r):

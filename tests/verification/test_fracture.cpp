@@ -669,15 +669,19 @@ TEST(Fracture, LigamentCountsTheParticlesStillHoldingTheEndsTogether) {
   // Menger's theorem made exact on the lattice: cut loose every particle of two neighbouring rings except k
   // of them, far apart round the tube. No link reaches over two rings (support 2.5 spacings < 3), so every
   // chain from one end to the other passes one of the k, and each of them carries one: the ligament is k,
-  // 0 exactly when severed. The intact tube: one chain per particle of the end ring (its axial column).
+  // 0 exactly when severed. The uncracked tube: between one chain per column and two whole rings.
   Sim sim(pulled(1.0, "1 us"));
   const auto& tube = sim.setup.tube;
   const auto& X = tube.position_m;
   auto& br = *sim.breaker;
   ASSERT_EQ(tube.upstream_end.size(), tube.downstream_end.size());
-  EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end),
-            static_cast<std::int64_t>(tube.upstream_end.size()))
-      << "intact: one chain along each column";
+  const auto ring_size = static_cast<std::int64_t>(tube.upstream_end.size());
+  const auto intact = br.ligament_particles(tube.upstream_end, tube.downstream_end);
+  EXPECT_GE(intact, ring_size) << "intact: at least one chain along each column";
+  EXPECT_LE(intact, 2 * ring_size) << "intact: two whole rings always separate (no link reaches three)";
+  EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end, true), intact);
+  std::printf("intact tube: ligament %lld particles, ring %lld\n", static_cast<long long>(intact),
+              static_cast<long long>(ring_size));
   const double dz = tube.lattice.dz_m;
   const double z0 = X[static_cast<std::size_t>(tube.upstream_end[0])].z();
   const double z_mid =
@@ -704,10 +708,17 @@ TEST(Fracture, LigamentCountsTheParticlesStillHoldingTheEndsTogether) {
       if (std::find(keep.begin(), keep.begin() + static_cast<std::ptrdiff_t>(k), i) ==
           keep.begin() + static_cast<std::ptrdiff_t>(k))
         br.cut_loose(i, 0.0);
-    EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end), static_cast<std::int64_t>(k))
+    std::vector<std::int32_t> cut;
+    EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end, false, &cut),
+              static_cast<std::int64_t>(k))
         << k << " particles left across the cut";
+    std::vector<std::int32_t> kept(keep.begin(), keep.begin() + static_cast<std::ptrdiff_t>(k));
+    std::sort(kept.begin(), kept.end());
+    EXPECT_EQ(cut, kept) << "the smallest cut is the particles left";
     EXPECT_EQ(br.severed(tube.upstream_end, tube.downstream_end), k == 0);
     EXPECT_EQ(br.ligament_particles(tube.downstream_end, tube.upstream_end), static_cast<std::int64_t>(k))
         << "symmetric";
+    EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end, true), intact)
+        << "the uncracked reference ignores the cuts";
   }
 }

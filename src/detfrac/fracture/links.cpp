@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -207,35 +208,40 @@ bool LinkBreaker::severed(const std::vector<std::int32_t>& end_a,
 }
 
 std::int64_t LinkBreaker::ligament_particles(const std::vector<std::int32_t>& end_a,
-                                             const std::vector<std::int32_t>& end_b) const {
-  // Residual graph: node 2i = particle i's entry, 2i + 1 its exit (the unit arc between them makes the
-  // paths particle-disjoint); a joining link i-j gives exit(i) -> entry(j) and exit(j) -> entry(i); S and T
-  // join the two sets. Arcs are stored in pairs (arc ^ 1 is the reverse), capacities 0/1.
+                                             const std::vector<std::int32_t>& end_b, bool intact,
+                                             std::vector<std::int32_t>* cut) const {
+  // Residual graph: node 2i = particle i's entry, 2i + 1 its exit; the unit arc between them makes the chains
+  // particle-disjoint. A joining link i-j gives exit(i) -> entry(j) and exit(j) -> entry(i). The particles of
+  // the two sets are not counted: S feeds the exits of end_a, the entries of end_b feed T, without limit.
+  // Arcs come in pairs (arc ^ 1 is the reverse).
   const std::size_t n = nbrs_.rows();
   const auto S = static_cast<std::int32_t>(2 * n), T = S + 1;
-  std::vector<std::int32_t> from, to;
-  std::vector<std::uint8_t> cap;
-  auto arc = [&](std::int32_t u, std::int32_t v) {
-    from.push_back(u), to.push_back(v), cap.push_back(1);
+  constexpr std::int32_t kUnlimited = std::numeric_limits<std::int32_t>::max() / 2;
+  std::vector<std::int32_t> from, to, cap;
+  auto arc = [&](std::int32_t u, std::int32_t v, std::int32_t c) {
+    from.push_back(u), to.push_back(v), cap.push_back(c);
     from.push_back(v), to.push_back(u), cap.push_back(0);
   };
+  std::vector<std::uint8_t> terminal(n, 0);
+  for (auto a : end_a) terminal[static_cast<std::size_t>(a)] = 1;
+  for (auto b : end_b) terminal[static_cast<std::size_t>(b)] = 1;
   for (std::size_t i = 0; i < n; ++i)
-    arc(static_cast<std::int32_t>(2 * i), static_cast<std::int32_t>(2 * i + 1));
+    arc(static_cast<std::int32_t>(2 * i), static_cast<std::int32_t>(2 * i + 1), terminal[i] ? kUnlimited : 1);
   auto join = [&](std::int32_t i, std::int32_t j) {
-    arc(2 * i + 1, 2 * j);
-    arc(2 * j + 1, 2 * i);
+    arc(2 * i + 1, 2 * j, 1);
+    arc(2 * j + 1, 2 * i, 1);
   };
   for (std::size_t i = 0; i < n; ++i)
     for (auto e = nbrs_.offset[i]; e < nbrs_.offset[i + 1]; ++e) {
       const auto j = nbrs_.index[static_cast<std::size_t>(e)];
-      if (static_cast<std::size_t>(j) > i && alive_[static_cast<std::size_t>(e)])
+      if (static_cast<std::size_t>(j) > i && (intact || alive_[static_cast<std::size_t>(e)]))
         join(static_cast<std::int32_t>(i), j);
     }
-  for (const auto& l : broken_)
-    if (!std::isfinite(l.separated_s)) join(l.a, l.b);
-  for (auto a : end_a) arc(S, 2 * a);
-  for (auto b : end_b) arc(2 * b + 1, T);
-  // Adjacency (CSR over the arcs by tail).
+  if (!intact)
+    for (const auto& l : broken_)
+      if (!std::isfinite(l.separated_s)) join(l.a, l.b);
+  for (auto a : end_a) arc(S, 2 * a + 1, kUnlimited);
+  for (auto b : end_b) arc(2 * b, T, kUnlimited);
   const std::size_t nodes = 2 * n + 2;
   std::vector<std::int64_t> head(nodes + 1, 0);
   for (auto u : from) ++head[static_cast<std::size_t>(u) + 1];
@@ -246,33 +252,74 @@ std::int64_t LinkBreaker::ligament_particles(const std::vector<std::int32_t>& en
     for (std::size_t k = 0; k < from.size(); ++k)
       out[static_cast<std::size_t>(fill[static_cast<std::size_t>(from[k])]++)] = static_cast<std::int32_t>(k);
   }
-  std::vector<std::int32_t> via(nodes), queue;
+  std::vector<std::int32_t> level(nodes), queue, path;
+  std::vector<std::int64_t> next(nodes);
   queue.reserve(nodes);
-  std::int64_t paths = 0;
+  std::int64_t flow = 0;
   for (;;) {
-    std::fill(via.begin(), via.end(), -1);
-    queue.clear();
-    queue.push_back(S);
-    via[static_cast<std::size_t>(S)] = -2;
-    for (std::size_t q = 0; q < queue.size() && via[static_cast<std::size_t>(T)] == -1; ++q) {
+    // Levels from S over arcs with capacity left.
+    std::fill(level.begin(), level.end(), -1);
+    queue.assign(1, S);
+    level[static_cast<std::size_t>(S)] = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
       const auto u = static_cast<std::size_t>(queue[q]);
       for (auto e = head[u]; e < head[u + 1]; ++e) {
         const auto k = static_cast<std::size_t>(out[static_cast<std::size_t>(e)]);
         const auto v = static_cast<std::size_t>(to[k]);
-        if (cap[k] && via[v] == -1) {
-          via[v] = static_cast<std::int32_t>(k);
+        if (cap[k] > 0 && level[v] < 0) {
+          level[v] = level[u] + 1;
           queue.push_back(static_cast<std::int32_t>(v));
         }
       }
     }
-    if (via[static_cast<std::size_t>(T)] == -1) return paths;
-    for (auto v = T; v != S;) {
-      const auto k = static_cast<std::size_t>(via[static_cast<std::size_t>(v)]);
-      cap[k] = 0;
-      cap[k ^ 1] = 1;
-      v = from[k];
+    if (level[static_cast<std::size_t>(T)] < 0) {
+      // Max-flow min-cut: the particles whose entry S still reaches and whose exit it does not.
+      if (cut) {
+        cut->clear();
+        for (std::size_t i = 0; i < n; ++i)
+          if (level[2 * i] >= 0 && level[2 * i + 1] < 0) cut->push_back(static_cast<std::int32_t>(i));
+      }
+      return flow;
     }
-    ++paths;
+    // Blocking flow: depth-first along rising levels, each arc tried once per phase (current-arc pointers);
+    // every augmenting path carries one unit (each one passes a unit arc: S and T are not linked directly).
+    for (std::size_t u = 0; u < nodes; ++u) next[u] = head[u];
+    for (;;) {
+      path.clear();
+      auto u = S;
+      bool found = false;
+      while (true) {
+        if (u == T) {
+          found = true;
+          break;
+        }
+        const auto uu = static_cast<std::size_t>(u);
+        bool advanced = false;
+        for (; next[uu] < head[uu + 1]; ++next[uu]) {
+          const auto k = out[static_cast<std::size_t>(next[uu])];
+          const auto v = static_cast<std::size_t>(to[static_cast<std::size_t>(k)]);
+          if (cap[static_cast<std::size_t>(k)] > 0 && level[v] == level[uu] + 1) {
+            path.push_back(k);
+            u = static_cast<std::int32_t>(v);
+            advanced = true;
+            break;
+          }
+        }
+        if (advanced) continue;
+        // Dead end: no way on from u in this phase; retreat.
+        level[uu] = -1;
+        if (path.empty()) break;
+        u = from[static_cast<std::size_t>(path.back())];
+        path.pop_back();
+        ++next[static_cast<std::size_t>(u)];
+      }
+      if (!found) break;
+      for (auto k : path) {
+        cap[static_cast<std::size_t>(k)] -= 1;
+        cap[static_cast<std::size_t>(k) ^ 1] += 1;
+      }
+      ++flow;
+    }
   }
 }
 

@@ -106,11 +106,14 @@ class LinkBreaker {
   // `end_b`.
   bool severed(const std::vector<std::int32_t>& end_a, const std::vector<std::int32_t>& end_b) const;
   // How far from severed: the largest number of chains of joining links (as severed() counts them) from
-  // `end_a` to `end_b` that share no particle; by Menger's theorem, the fewest particles whose removal would
-  // sever the two. 0 exactly when severed(); never more than the smaller of the two sets. Augmenting paths on
-  // the particle graph split into in/out nodes (unit capacities): O(answer × links).
+  // `end_a` to `end_b` that share no particle outside the two sets; by Menger's theorem, the fewest other
+  // particles whose removal would sever the two. 0 exactly when severed(). `intact`: the same on the
+  // uncracked link graph, the reference it falls from (as links reach two rings, an uncracked tube needs
+  // about two rings' particles removed). Dinic's blocking flows on the particle graph split into entry/exit
+  // nodes. `cut`, when given, receives one such smallest set of particles: where the tube still holds.
   std::int64_t ligament_particles(const std::vector<std::int32_t>& end_a,
-                                  const std::vector<std::int32_t>& end_b) const;
+                                  const std::vector<std::int32_t>& end_b, bool intact = false,
+                                  std::vector<std::int32_t>* cut = nullptr) const;
   std::vector<Crack> cracks() const;  // of separated links, with their separation times
 
   // Checkpoint/restart: the links, cracks and every rebuilt row of the shape table, under "fracture.*".

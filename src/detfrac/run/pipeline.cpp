@@ -257,7 +257,7 @@ void write_crack_map(const fracture::LinkBreaker& br, const fs::path& path) {
 }
 
 void add_fracture_summary(const Case& c, const FractureModel& f, const solid::Solid& sol, const Setup& s,
-                          nlohmann::ordered_json& fj) {
+                          nlohmann::ordered_json& fj, const fs::path& ligament_csv) {
   const auto& br = *f.breaker;
   double first = std::numeric_limits<double>::infinity();
   for (const auto& l : br.broken()) first = std::min(first, l.separated_s);
@@ -278,11 +278,24 @@ void add_fracture_summary(const Case& c, const FractureModel& f, const solid::So
     }
     fj["severed_upstream"] = br.severed(s.tube.upstream_end, back);
     fj["severed_downstream"] = br.severed(back, s.tube.downstream_end);
-    // How near each side is to severed: the narrowest ligament still holding the wall behind the notch to
-    // that end, in particles (0 = severed; at most the back set's size, which an unbroken side reaches).
-    fj["ligament_back_particles"] = back.size();
-    fj["ligament_particles_upstream"] = br.ligament_particles(s.tube.upstream_end, back);
-    fj["ligament_particles_downstream"] = br.ligament_particles(back, s.tube.downstream_end);
+    // How near each side is to severed: the fewest particles whose removal would cut the wall behind the
+    // notch off from that end (0 = severed), and the same on the uncracked tube for reference; ligament.csv:
+    // where.
+    std::vector<std::int32_t> cut_up, cut_down;
+    fj["ligament_particles_upstream"] = br.ligament_particles(s.tube.upstream_end, back, false, &cut_up);
+    fj["ligament_particles_downstream"] =
+        br.ligament_particles(back, s.tube.downstream_end, false, &cut_down);
+    fj["ligament_intact_particles_upstream"] = br.ligament_particles(s.tube.upstream_end, back, true);
+    fj["ligament_intact_particles_downstream"] = br.ligament_particles(back, s.tube.downstream_end, true);
+    io::CsvTable t({"z_m", "theta_deg", "r_m", "side"});
+    for (const auto& [cut, side] : {std::pair{&cut_up, -1.0}, std::pair{&cut_down, 1.0}})
+      for (auto i : *cut) {
+        const auto& x = X[static_cast<std::size_t>(i)];
+        double th = std::atan2(x.y(), x.x()) * 180 / std::numbers::pi;
+        if (th < 0) th += 360;
+        t.add_row({x.z(), th, std::hypot(x.x(), x.y()), side});
+      }
+    t.write(ligament_csv);
   }
   fj["first_break_time_s"] = std::isfinite(first) ? nlohmann::ordered_json(first) : nlohmann::ordered_json();
   fj["rayleigh_speed_m_s"] = sol.rayleigh_speed_m_s();
@@ -686,7 +699,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     }
   }
   if (gas_run) gas::add_gas_summary(*gas_run, j);
-  if (fracture.breaker) add_fracture_summary(c, fracture, sol, s, j["fracture"]);
+  if (fracture.breaker)
+    add_fracture_summary(c, fracture, sol, s, j["fracture"], opt.out_dir / "ligament.csv");
   auto& tj = j["timers_s"];
   for (const auto& name : timers.names()) tj[name] = timers.seconds(name);
   io::write_text_file(opt.out_dir / "summary.json", j.dump(2) + "\n");
