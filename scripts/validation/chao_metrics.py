@@ -23,7 +23,8 @@ Definitions (in the reference configuration, angles from the notch line in [-180
     (a crack that turns one way is helical; one that runs both ways has bifurcated);
   * severed: summary.json severed_upstream / severed_downstream (no chain of unbroken links from the wall
     behind the notch to that end ring); in brackets in the table, the ligament: the fewest particles whose
-    removal would sever that side (summary.json ligament_particles_*), of its value on the uncracked tube
+    removal would sever that side (summary.json ligament_particles_*), the same through the uncracked wall
+    alone (cohesive ties ignored, ligament_unbroken_particles_*), of the value on the uncracked tube
     (ligament_intact_particles_*).
 """
 import json
@@ -82,6 +83,8 @@ def metrics(out, until_s=None):
         # on the uncracked tube (summary.json; 0 = severed); None from runs before it was reported.
         "ligament_upstream": fr.get("ligament_particles_upstream"),
         "ligament_downstream": fr.get("ligament_particles_downstream"),
+        "ligament_unbroken_upstream": fr.get("ligament_unbroken_particles_upstream"),
+        "ligament_unbroken_downstream": fr.get("ligament_unbroken_particles_downstream"),
         "ligament_intact_upstream": fr.get("ligament_intact_particles_upstream"),
         "ligament_intact_downstream": fr.get("ligament_intact_particles_downstream"),
     }
@@ -138,7 +141,7 @@ def severed_cell(r, side):
     lig = r.get(f"ligament_{side}")
     if lig is None or r[f"severed_{side}"]:
         return yn(r[f"severed_{side}"])
-    return f"no ({lig} of {r[f'ligament_intact_{side}']})"
+    return f"no ({lig}, {r[f'ligament_unbroken_{side}']} of {r[f'ligament_intact_{side}']})"
 
 
 def row(r):
@@ -154,7 +157,7 @@ def row(r):
 
 
 HEADER = ("| run | particles | notch (mm) | first break after the front (µs) | axial crack past the notch, up / down (mm) "
-          "| circumferential extent, up / down (°) | branched, up / down | severed, up / down (ligament, particles) | mean tip speed, "
+          "| circumferential extent, up / down (°) | branched, up / down | severed, up / down (ligament, uncracked-wall ligament, of intact; particles) | mean tip speed, "
           "up / down (m/s) | wall (s) | node-steps/s (M) |\n|---|---|---|---|---|---|---|---|---|---|---|")
 
 

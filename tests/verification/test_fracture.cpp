@@ -674,12 +674,13 @@ TEST(Fracture, LigamentCountsTheParticlesStillHoldingTheEndsTogether) {
   const auto& tube = sim.setup.tube;
   const auto& X = tube.position_m;
   auto& br = *sim.breaker;
+  using Links = fracture::LinkBreaker::Links;
   ASSERT_EQ(tube.upstream_end.size(), tube.downstream_end.size());
   const auto ring_size = static_cast<std::int64_t>(tube.upstream_end.size());
   const auto intact = br.ligament_particles(tube.upstream_end, tube.downstream_end);
   EXPECT_GE(intact, ring_size) << "intact: at least one chain along each column";
   EXPECT_LE(intact, 2 * ring_size) << "intact: two whole rings always separate (no link reaches three)";
-  EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end, true), intact);
+  EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end, Links::intact), intact);
   std::printf("intact tube: ligament %lld particles, ring %lld\n", static_cast<long long>(intact),
               static_cast<long long>(ring_size));
   const double dz = tube.lattice.dz_m;
@@ -709,7 +710,7 @@ TEST(Fracture, LigamentCountsTheParticlesStillHoldingTheEndsTogether) {
           keep.begin() + static_cast<std::ptrdiff_t>(k))
         br.cut_loose(i, 0.0);
     std::vector<std::int32_t> cut;
-    EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end, false, &cut),
+    EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end, Links::joining, &cut),
               static_cast<std::int64_t>(k))
         << k << " particles left across the cut";
     std::vector<std::int32_t> kept(keep.begin(), keep.begin() + static_cast<std::ptrdiff_t>(k));
@@ -718,7 +719,10 @@ TEST(Fracture, LigamentCountsTheParticlesStillHoldingTheEndsTogether) {
     EXPECT_EQ(br.severed(tube.upstream_end, tube.downstream_end), k == 0);
     EXPECT_EQ(br.ligament_particles(tube.downstream_end, tube.upstream_end), static_cast<std::int64_t>(k))
         << "symmetric";
-    EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end, true), intact)
+    EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end, Links::unbroken),
+              static_cast<std::int64_t>(k))
+        << "without a cohesive law every cut link is separated: the uncracked wall is the same ligament";
+    EXPECT_EQ(br.ligament_particles(tube.upstream_end, tube.downstream_end, Links::intact), intact)
         << "the uncracked reference ignores the cuts";
   }
 }

@@ -208,7 +208,7 @@ bool LinkBreaker::severed(const std::vector<std::int32_t>& end_a,
 }
 
 std::int64_t LinkBreaker::ligament_particles(const std::vector<std::int32_t>& end_a,
-                                             const std::vector<std::int32_t>& end_b, bool intact,
+                                             const std::vector<std::int32_t>& end_b, Links links,
                                              std::vector<std::int32_t>* cut) const {
   // Residual graph: node 2i = particle i's entry, 2i + 1 its exit; the unit arc between them makes the chains
   // particle-disjoint. A joining link i-j gives exit(i) -> entry(j) and exit(j) -> entry(i). The particles of
@@ -234,10 +234,10 @@ std::int64_t LinkBreaker::ligament_particles(const std::vector<std::int32_t>& en
   for (std::size_t i = 0; i < n; ++i)
     for (auto e = nbrs_.offset[i]; e < nbrs_.offset[i + 1]; ++e) {
       const auto j = nbrs_.index[static_cast<std::size_t>(e)];
-      if (static_cast<std::size_t>(j) > i && (intact || alive_[static_cast<std::size_t>(e)]))
+      if (static_cast<std::size_t>(j) > i && (links == Links::intact || alive_[static_cast<std::size_t>(e)]))
         join(static_cast<std::int32_t>(i), j);
     }
-  if (!intact)
+  if (links == Links::joining)
     for (const auto& l : broken_)
       if (!std::isfinite(l.separated_s)) join(l.a, l.b);
   for (auto a : end_a) arc(S, 2 * a + 1, kUnlimited);

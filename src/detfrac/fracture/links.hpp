@@ -105,14 +105,17 @@ class LinkBreaker {
   // True when no chain of unbroken (or cut but not yet separated) links joins a particle of `end_a` to one of
   // `end_b`.
   bool severed(const std::vector<std::int32_t>& end_a, const std::vector<std::int32_t>& end_b) const;
-  // How far from severed: the largest number of chains of joining links (as severed() counts them) from
-  // `end_a` to `end_b` that share no particle outside the two sets; by Menger's theorem, the fewest other
-  // particles whose removal would sever the two. 0 exactly when severed(). `intact`: the same on the
-  // uncracked link graph, the reference it falls from (as links reach two rings, an uncracked tube needs
-  // about two rings' particles removed). Dinic's blocking flows on the particle graph split into entry/exit
-  // nodes. `cut`, when given, receives one such smallest set of particles: where the tube still holds.
+  // Which links a ligament count walks: `joining` those severed() counts (unbroken, and cut but still tied);
+  // `unbroken` the uncracked material's alone (a tie that carries no force any more still joins, so this is
+  // the wall that certainly holds); `intact` every link of the uncracked tube, the reference both fall from.
+  enum class Links { joining, unbroken, intact };
+  // How far from severed: the largest number of chains of links from `end_a` to `end_b` that share no
+  // particle outside the two sets; by Menger's theorem, the fewest other particles whose removal would sever
+  // the two. 0 for `joining` exactly when severed(). As links reach two rings, an uncracked tube needs about
+  // two rings' particles removed. Dinic's blocking flows on the particle graph split into entry/exit nodes.
+  // `cut`, when given, receives one such smallest set of particles: where the tube still holds.
   std::int64_t ligament_particles(const std::vector<std::int32_t>& end_a,
-                                  const std::vector<std::int32_t>& end_b, bool intact = false,
+                                  const std::vector<std::int32_t>& end_b, Links links = Links::joining,
                                   std::vector<std::int32_t>* cut = nullptr) const;
   std::vector<Crack> cracks() const;  // of separated links, with their separation times
 

@@ -279,14 +279,18 @@ void add_fracture_summary(const Case& c, const FractureModel& f, const solid::So
     fj["severed_upstream"] = br.severed(s.tube.upstream_end, back);
     fj["severed_downstream"] = br.severed(back, s.tube.downstream_end);
     // How near each side is to severed: the fewest particles whose removal would cut the wall behind the
-    // notch off from that end (0 = severed), and the same on the uncracked tube for reference; ligament.csv:
-    // where.
+    // notch off from that end (0 = severed); the same through the uncracked wall alone (ties ignored), and on
+    // the uncracked tube for reference; ligament.csv: where.
+    using L = fracture::LinkBreaker::Links;
     std::vector<std::int32_t> cut_up, cut_down;
-    fj["ligament_particles_upstream"] = br.ligament_particles(s.tube.upstream_end, back, false, &cut_up);
-    fj["ligament_particles_downstream"] =
-        br.ligament_particles(back, s.tube.downstream_end, false, &cut_down);
-    fj["ligament_intact_particles_upstream"] = br.ligament_particles(s.tube.upstream_end, back, true);
-    fj["ligament_intact_particles_downstream"] = br.ligament_particles(back, s.tube.downstream_end, true);
+    const auto& up = s.tube.upstream_end;
+    const auto& down = s.tube.downstream_end;
+    fj["ligament_particles_upstream"] = br.ligament_particles(up, back, L::joining, &cut_up);
+    fj["ligament_particles_downstream"] = br.ligament_particles(back, down, L::joining, &cut_down);
+    fj["ligament_unbroken_particles_upstream"] = br.ligament_particles(up, back, L::unbroken);
+    fj["ligament_unbroken_particles_downstream"] = br.ligament_particles(back, down, L::unbroken);
+    fj["ligament_intact_particles_upstream"] = br.ligament_particles(up, back, L::intact);
+    fj["ligament_intact_particles_downstream"] = br.ligament_particles(back, down, L::intact);
     io::CsvTable t({"z_m", "theta_deg", "r_m", "side"});
     for (const auto& [cut, side] : {std::pair{&cut_up, -1.0}, std::pair{&cut_down, 1.0}})
       for (auto i : *cut) {
