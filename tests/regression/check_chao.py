@@ -14,20 +14,21 @@ the 0.59 ms of the 280k run). What is physics and what is baseline:
     threshold, so it must fail before the first hoop peak; measured at the ligament's upstream end, 9.7 us
     after the front reached it. Both tips stay below the Rayleigh speed (2876 m/s); neither side severs by 0.4 ms.
   * against the experiment (reference_data.md §1c, 2 in): the crack farther from the detonation (downstream)
-    branches both ways round the tube. (Ours branches upstream too, where the experiment's crack curved one
-    way; that is not asserted, docs/validation.md reports it.)
-  * regression baseline: the axial crack lengths past each notch end, 40 mm upstream and 27 mm downstream at
-    0.4 ms: the means of an ensemble of three runs of the shipped case whose step differs by 0.01 % (time.safety
-    0.8, 0.7999, 0.8001; docs/validation.md, "Regression run"), which gave 32 / 47 / 41 mm upstream and
-    28 / 28 / 25 mm downstream. The thread count does not enter (2 threads reproduce the 1-thread run to the last
-    digit), so the ensemble measures how far rounding-level detail moves a crack of this chaotic model: the
-    tips leave the notch ends at about 0.22 ms, so that is a mean speed of 100-250 m/s, below 0.1 c_R, the range
-    of dynamic ductile crack growth; no measured Chao crack speed exists to compare with (reference_data.md §1c:
-    NOT FOUND).
-Tolerances: +-40 % or two lattice rings (3.16 mm), whichever is larger; that band holds every run of the
-ensemble. (The previous baseline, 50.5 / 53.7 mm from the code before mass scaling, failed under the same 0.01 %
-change of the step: its upstream crack fell to 28 mm. Mass scaling shortened the downstream crack at 34.6k
-particles in every run, from 51-54 to 25-28 mm; docs/validation.md discusses it.)
+    turns round the tube, to at least 45 deg of arc. (The experiment's branched both ways; ours did in 6 of
+    the 7 ensemble runs below, so branching is reported, not asserted: the 0.7998 run's turned one way.)
+  * regression baseline, a stated chaos band: the axial crack lengths past each notch end at 0.4 ms must lie
+    within the range of an ensemble of seven runs of the shipped case whose step differs by at most 0.04 %
+    (time.safety 0.7997 ... 0.8003; docs/validation.md, "Regression run"), widened by two lattice rings
+    (3.16 mm) each way. The runs gave 28.4 / 28.4 / 48.9 / 33.1 / 44.2 / 44.2 / 37.9 mm upstream (mean 37.9,
+    sd 8.2) and 25.2 / 28.4 / 44.2 / 34.7 / 69.5 / 34.7 / 34.7 mm downstream (mean 38.8, sd 14.8); the shipped
+    deck gives 28.4 / 25.2. A 0.01 % change of the step is far below any physical or discretisation effect,
+    so the spread is how far rounding-level detail moves a crack of this model at 34.6k particles, and a
+    tighter band would test rounding. Why the values are right: the thread count does not enter (2 threads
+    reproduce the 1-thread run to the last digit); the tips leave the notch ends at about 0.22 ms, so 25-70 mm
+    is a mean speed of 140-390 m/s, below 0.15 c_R, the range of dynamic ductile crack growth; no measured
+    Chao crack speed exists to compare with (reference_data.md §1c: NOT FOUND). The ensemble came from main
+    after session 7 (the fracture dynamics unchanged since; earlier baselines: 40 / 27 mm from 3 runs of the
+    session-6 code, 50.5 / 53.7 mm from the code before mass scaling).
 """
 import json
 import sys
@@ -40,18 +41,16 @@ END = "0.4 ms"
 RAYLEIGH_M_S = 2876.0
 RING_M = 3.16e-3
 
-# Reviewed values (value, tolerance; None: the length band below).
-EXPECTED = {
-    "upstream_axial_length_m": (40e-3, None),
-    "downstream_axial_length_m": (27e-3, None),
+# The chaos band: (ensemble minimum, maximum) in metres, widened by BAND_RINGS lattice rings each way.
+ENSEMBLE = {
+    "upstream_axial_length_m": (28.4e-3, 48.9e-3),
+    "downstream_axial_length_m": (25.2e-3, 69.5e-3),
 }
+BAND_RINGS = 2
+MIN_TURN_DEG = 45.0  # downstream circumferential extent: every ensemble run reached 50 deg or more
 CJ_SPEED_M_S = 2402.1  # reference_data.md §2, 180 kPa
 NOTCH_LENGTH_M = 50.8e-3
 BREATHING_PERIOD_S = 25e-6  # 2 pi R / c_0, R = 20.2 mm, c_0 = 5040 m/s
-
-
-def band(value, tol_rel=0.4, rings=2):
-    return max(tol_rel * value, rings * RING_M)
 
 
 def main(argv):
@@ -82,13 +81,12 @@ def main(argv):
           f"in [{lo * 1e6:.1f}, {hi * 1e6:.1f}] us (front at the notch's upstream end .. half a breathing period on)")
     if not ok:
         fails.append("first_break_after_front_s")
-    for key, (ref, tol) in EXPECTED.items():
-        if ref is None:
-            continue
-        t = tol if tol is not None else band(ref)
+    for key, (lo_m, hi_m) in ENSEMBLE.items():
+        lo_b, hi_b = lo_m - BAND_RINGS * RING_M, hi_m + BAND_RINGS * RING_M
         v = got[key]
-        ok = v is not None and abs(v - ref) <= t
-        print(f"{'ok  ' if ok else 'FAIL'} {key}: {v!r} (reviewed {ref:.4g} +- {t:.3g})")
+        ok = v is not None and lo_b <= v <= hi_b
+        print(f"{'ok  ' if ok else 'FAIL'} {key}: {v * 1e3:.1f} mm in [{lo_b * 1e3:.1f}, {hi_b * 1e3:.1f}] mm "
+              f"(ensemble {lo_m * 1e3:.1f}..{hi_m * 1e3:.1f} mm +- {BAND_RINGS} rings)")
         if not ok:
             fails.append(key)
     for side in ("upstream", "downstream"):
@@ -97,12 +95,13 @@ def main(argv):
         print(f"{'ok  ' if ok else 'FAIL'} {side} mean tip speed {s:.0f} m/s in (0, c_R = {RAYLEIGH_M_S:.0f})")
         if not ok:
             fails.append(f"tip_speed_{side}")
-    for side, want in (("downstream", True),):
-        ok = m[side]["branched"] == want
-        print(f"{'ok  ' if ok else 'FAIL'} {side} crack {'branched' if want else 'not branched'} "
-              f"(theta {m[side]['theta_min_deg']:.0f}..{m[side]['theta_max_deg']:.0f} deg from the notch line)")
-        if not ok:
-            fails.append(f"branched_{side}")
+    ext = m["downstream"]["circumferential_extent_deg"]
+    ok = ext >= MIN_TURN_DEG
+    print(f"{'ok  ' if ok else 'FAIL'} downstream crack turned round the tube: {ext:.0f} deg of arc >= "
+          f"{MIN_TURN_DEG:.0f} deg (branched both ways: {'yes' if m['downstream']['branched'] else 'no'}, "
+          f"theta {m['downstream']['theta_min_deg']:.0f}..{m['downstream']['theta_max_deg']:.0f} deg; not asserted)")
+    if not ok:
+        fails.append("turned_downstream")
     for side in ("upstream", "downstream"):
         ok = not m[f"severed_{side}"]
         print(f"{'ok  ' if ok else 'FAIL'} not severed {side} at {END}")
