@@ -1,0 +1,113 @@
+// test_cohesive.cpp — the cohesive ties of fracture/cohesive.* (Camacho & Ortiz 1996 linear softening on the
+// generalised opening q of a tie's force pattern) against exact statements:
+//  * objectivity: a rigid motion (rotation by any angle, plus a translation) neither opens nor closes a tie,
+//    and its force turns with it, f_k = Q R_k (until session 8 it did neither: a flap turned by α moved q by
+//    about (1 − cos α) times the tie's size, and the force kept its original direction);
+//  * the law: an opening s along the pattern gives q = s, the force (1 − s/q_c) R_k, and the tie opens fully
+//    at s = q_c — also after a rigid rotation on top of the opening.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "detfrac/fracture/cohesive.hpp"
+
+using namespace detfrac;
+using fracture::CohesiveTie;
+using fracture::CohesiveZones;
+
+namespace {
+
+// Eight particles on the corners of a 3 × 2 × 1 mm box; the pattern pulls the two x-faces together with
+// 100 N per particle (the internal-force convention: R resists the faces' parting). Σ R = 0, Σ x × R = 0.
+CohesiveTie box_tie() {
+  CohesiveTie t;
+  int k = 0;
+  for (double sx : {-1.0, 1.0})
+    for (double sy : {-1.0, 1.0})
+      for (double sz : {-1.0, 1.0}) {
+        t.particle.push_back(k++);
+        t.x0_m.emplace_back(1.5e-3 * sx, 1e-3 * sy, 0.5e-3 * sz);
+        t.force_N.emplace_back(100.0 * sx, 0.0, 0.0);
+      }
+  t.area_m2 = 2e-6;
+  t.link_begin = 0;
+  t.link_end = 4;
+  return t;
+}
+
+struct Applied {
+  std::vector<Eigen::Vector3d> f;
+  bool opened = false;
+};
+
+Applied apply(CohesiveZones& z, const std::vector<Eigen::Vector3d>& x) {
+  Applied a;
+  a.f.assign(x.size(), Eigen::Vector3d::Zero());
+  std::vector<std::pair<std::int64_t, std::int64_t>> opened;
+  z.add_forces(x, a.f, opened);
+  a.opened = !opened.empty();
+  return a;
+}
+
+// Positions after an opening s along the pattern (each particle moves by s R_k/|R|, so that
+// q = Σ R_k·(s R_k/|R|)/|R| = s; on the box a pure stretch along x, whose best-fit rotation is I), then the
+// rigid motion x ↦ Q x + shift.
+std::vector<Eigen::Vector3d> moved(const CohesiveTie& t, double s_m, const Eigen::Matrix3d& Q,
+                                   const Eigen::Vector3d& shift_m) {
+  double n2 = 0;
+  for (const auto& r : t.force_N) n2 += r.squaredNorm();
+  std::vector<Eigen::Vector3d> x;
+  for (std::size_t k = 0; k < t.particle.size(); ++k)
+    x.push_back(Q * (t.x0_m[k] + s_m * t.force_N[k] / std::sqrt(n2)) + shift_m);
+  return x;
+}
+
+const double kG = 12e3;  // J/m^2
+
+}  // namespace
+
+TEST(Cohesive, RigidMotionNeitherOpensNorClosesATieAndTurnsItsForce) {
+  for (double angle_deg : {20.0, 90.0, 170.0}) {
+    CohesiveZones z(kG);
+    z.insert(box_tie());
+    const auto& t = z.ties().front();
+    const Eigen::Matrix3d Q =
+        Eigen::AngleAxisd(angle_deg * std::numbers::pi / 180, Eigen::Vector3d(0.3, -0.5, 0.8).normalized())
+            .toRotationMatrix();
+    const auto x = moved(t, 0.0, Q, Eigen::Vector3d(4e-3, -2e-3, 7e-3));
+    EXPECT_NEAR(CohesiveZones::opening(t, x, CohesiveZones::tie_rotation(t, x)), 0.0, 1e-12 * t.q_critical_m)
+        << angle_deg << " deg";
+    const auto a = apply(z, x);
+    EXPECT_FALSE(a.opened);
+    for (std::size_t k = 0; k < x.size(); ++k)
+      EXPECT_LT((a.f[k] - Q * t.force_N[k]).norm(), 1e-9 * t.force_N[k].norm()) << "particle " << k;
+    EXPECT_LT(z.ties().front().q_max_m, 1e-12 * t.q_critical_m) << "no damage from a rigid motion";
+  }
+}
+
+TEST(Cohesive, OpeningSoftensLinearlyAndOpensAtTheCriticalOpening) {
+  CohesiveZones z(kG);
+  z.insert(box_tie());
+  const auto& t = z.ties().front();
+  // q_c = 2 G_c A / |R|: the work to open the tie, ½ |R| q_c, is G_c A.
+  const double nR = std::sqrt(8.0) * 100.0;
+  ASSERT_NEAR(t.q_critical_m, 2 * kG * 2e-6 / nR, 1e-15);
+  const Eigen::Matrix3d Q = Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (const auto& rot : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), Q}) {
+    CohesiveZones zz(kG);
+    zz.insert(box_tie());
+    const auto& tt = zz.ties().front();
+    const double s = 0.4 * tt.q_critical_m;
+    const auto x = moved(tt, s, rot, Eigen::Vector3d(1e-3, 0, 0));
+    EXPECT_NEAR(CohesiveZones::opening(tt, x, CohesiveZones::tie_rotation(tt, x)), s, 1e-9 * s);
+    const auto a = apply(zz, x);
+    EXPECT_FALSE(a.opened);
+    for (std::size_t k = 0; k < x.size(); ++k)
+      EXPECT_LT((a.f[k] - 0.6 * (rot * tt.force_N[k])).norm(), 1e-6 * 100.0) << "(1 − D) Q R, D = 0.4";
+    const auto x_open = moved(tt, 1.0001 * tt.q_critical_m, rot, Eigen::Vector3d::Zero());
+    EXPECT_TRUE(apply(zz, x_open).opened) << "open at q = q_c";
+  }
+}
