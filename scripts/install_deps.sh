@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libomp-dev
   python3-matplotlib python3-numpy
+  python3-h5py   # scripts/validation/cohesive_ties.py reads checkpoint.h5
   xvfb   # a private X server for ParaView's pvbatch (tube_3d.png); the pictures fall back to matplotlib without it
 )
 # libomp-dev is only needed for clang; g++ ships libgomp. Keep the list to what g++ needs.
