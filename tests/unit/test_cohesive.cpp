@@ -4,7 +4,9 @@
 //    and its force turns with it, f_k = Q R_k (until session 8 it did neither: a flap turned by α moved q by
 //    about (1 − cos α) times the tie's size, and the force kept its original direction);
 //  * the law: an opening s along the pattern gives q = s, the force (1 − s/q_c) R_k, and the tie opens fully
-//    at s = q_c — also after a rigid rotation on top of the opening.
+//    at s = q_c — also after a rigid rotation on top of the opening;
+//  * a tie shut past its unloading branch (q < q_max − q_u) carries nothing, and one shut a whole q_c further
+//    is dropped as open.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -43,7 +45,7 @@ struct Applied {
   bool opened = false;
 };
 
-Applied apply(CohesiveZones& z, const std::vector<Eigen::Vector3d>& x) {
+Applied apply_tie(CohesiveZones& z, const std::vector<Eigen::Vector3d>& x) {
   Applied a;
   a.f.assign(x.size(), Eigen::Vector3d::Zero());
   std::vector<std::pair<std::int64_t, std::int64_t>> opened;
@@ -80,7 +82,7 @@ TEST(Cohesive, RigidMotionNeitherOpensNorClosesATieAndTurnsItsForce) {
     const auto x = moved(t, 0.0, Q, Eigen::Vector3d(4e-3, -2e-3, 7e-3));
     EXPECT_NEAR(CohesiveZones::opening(t, x, CohesiveZones::tie_rotation(t, x)), 0.0, 1e-12 * t.q_critical_m)
         << angle_deg << " deg";
-    const auto a = apply(z, x);
+    const auto a = apply_tie(z, x);
     EXPECT_FALSE(a.opened);
     for (std::size_t k = 0; k < x.size(); ++k)
       EXPECT_LT((a.f[k] - Q * t.force_N[k]).norm(), 1e-9 * t.force_N[k].norm()) << "particle " << k;
@@ -103,11 +105,31 @@ TEST(Cohesive, OpeningSoftensLinearlyAndOpensAtTheCriticalOpening) {
     const double s = 0.4 * tt.q_critical_m;
     const auto x = moved(tt, s, rot, Eigen::Vector3d(1e-3, 0, 0));
     EXPECT_NEAR(CohesiveZones::opening(tt, x, CohesiveZones::tie_rotation(tt, x)), s, 1e-9 * s);
-    const auto a = apply(zz, x);
+    const auto a = apply_tie(zz, x);
     EXPECT_FALSE(a.opened);
     for (std::size_t k = 0; k < x.size(); ++k)
       EXPECT_LT((a.f[k] - 0.6 * (rot * tt.force_N[k])).norm(), 1e-6 * 100.0) << "(1 − D) Q R, D = 0.4";
     const auto x_open = moved(tt, 1.0001 * tt.q_critical_m, rot, Eigen::Vector3d::Zero());
-    EXPECT_TRUE(apply(zz, x_open).opened) << "open at q = q_c";
+    EXPECT_TRUE(apply_tie(zz, x_open).opened) << "open at q = q_c";
+  }
+}
+
+TEST(Cohesive, ATieShutByACriticalOpeningPastItsUnloadingBranchIsDropped) {
+  for (double past : {0.99, 1.01}) {
+    CohesiveZones z(kG);
+    z.insert(box_tie());
+    const auto& t = z.ties().front();
+    const double qc = t.q_critical_m, qu = t.q_unload_m;
+    ASSERT_GT(qu, 0);
+    EXPECT_FALSE(
+        apply_tie(z, moved(t, 0.3 * qc, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero())).opened);
+    // Back below the unloading branch: no force, still shut.
+    const auto shut = apply_tie(
+        z, moved(t, 0.3 * qc - qu - 0.5 * qc, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()));
+    EXPECT_FALSE(shut.opened);
+    for (const auto& f : shut.f) EXPECT_EQ(f.norm(), 0.0) << "a shut tie carries nothing";
+    const auto a = apply_tie(
+        z, moved(t, 0.3 * qc - qu - past * qc, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()));
+    EXPECT_EQ(a.opened, past > 1) << past << " q_c past the unloading branch";
   }
 }

@@ -75,6 +75,15 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
       continue;
     }
     const double qu = t.q_unload_m;
+    if (q < t.q_max_m - qu - t.q_critical_m) {
+      // Shut past its unloading branch by a whole critical opening: the faces have moved across the pattern
+      // (interpenetrated, or torn out of its plane), where the tie carries nothing, by the law's own length
+      // scale. It is dropped as open (no force to release: φ = 0 here), and will not reload.
+      t.open = true;
+      ++opened_;
+      opened.emplace_back(t.link_begin, t.link_end);
+      continue;
+    }
     const double phi = std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
     const double scale = (1 - D) * phi;
     if (scale > 0)

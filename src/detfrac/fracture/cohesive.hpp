@@ -20,12 +20,16 @@
 // blew up with the ties doing −65 J of work.) So the force is continuous when links break (no sudden release,
 // no radiated shock), a tie that closes carries nothing, and a crack needs energy to open: under a nearly
 // uniform stress the first tie to soften unloads the others (localisation), as in a softening bar.
-// Q is the tie's rotation since insertion (the best-fit rotation of its particles, Kabsch), which makes the
-// law objective: a rigid motion neither opens nor closes a tie, and its force turns with it. (Until session 8
-// R stayed fixed in space and q = Σ R_i·(x_i − x_i,0)/|R|: a rotation α of the tie's neighbourhood moved q by
-// about (1 − cos α) times its size, which on a flap turned by 20° is hundreds of µm against q_c of 7–50 µm.
-// At 0.8 ms on the 3 in at 34.6k, 730 ties had not opened, with a median rotation of 22° and a median q of
-// −12 q_c, while their links had stretched by a median 2.3 mm: faces apart, ties shut.)
+// A tie whose opening falls below q_max − q_u − q_c (shut past its unloading branch by a whole critical
+// opening, where it carries nothing) is dropped as open: its faces have moved across the pattern — on the
+// Chao flaps, torn out of the wall's plane (mode III), which the in-plane pattern does not see — and before
+// session 8 such ties stayed shut with their links stretched by millimetres, joining the two sides in the
+// severance test. Q is the tie's rotation since insertion (the best-fit rotation of its particles, Kabsch),
+// which makes the law objective: a rigid motion neither opens nor closes a tie, and its force turns with it.
+// (Until session 8 R stayed fixed in space and q = Σ R_i·(x_i − x_i,0)/|R|: a rotation α of the tie's
+// neighbourhood moved q by about (1 − cos α) times its size, which on a flap turned by 20° is hundreds of µm
+// against q_c of 7–50 µm. At 0.8 ms on the 3 in at 34.6k, 730 ties had not opened, with a median rotation of
+// 22° and a median q of −12 q_c, while their links had stretched by a median 2.3 mm: faces apart, ties shut.)
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
