@@ -131,5 +131,7 @@ TEST(Cohesive, ATieShutByACriticalOpeningPastItsUnloadingBranchIsDropped) {
     const auto a = apply_tie(
         z, moved(t, 0.3 * qc - qu - past * qc, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()));
     EXPECT_EQ(a.opened, past > 1) << past << " q_c past the unloading branch";
+    EXPECT_EQ(z.ties().front().dropped, past > 1);
+    EXPECT_EQ(z.dropped(), past > 1 ? 1u : 0u);
   }
 }

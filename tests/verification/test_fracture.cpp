@@ -374,17 +374,18 @@ TEST(Fracture, CohesiveNotchedTubeDissipatesTheFractureEnergy) {
   ASSERT_NE(sim.fracture.cohesive, nullptr);
   const auto& coh = *sim.fracture.cohesive;
   ASSERT_GT(coh.opened(), 0u);
-  // Every link separated through a tie that opened fully: its disc dissipated G_c A_disc.
-  double opened_area = 0;
+  // Every link separated through a tie that opened fully by softening: its disc dissipated G_c A_disc. (A
+  // tie dropped shut did only part of that work; its area counts in the crack surface below.)
+  double opened_area = 0, dropped_area = 0;
   for (const auto& t : coh.ties())
-    if (t.open && t.q_critical_m > 0) opened_area += t.area_m2;
+    if (t.open && t.q_critical_m > 0) (t.dropped ? dropped_area : opened_area) += t.area_m2;
   // The crack surface an axial through-crack of the measured length leaves (one face: length × wall);
   // discs tile it only approximately (zig-zag, cracks in two columns), hence the band.
   const auto biggest =
       *std::max_element(r.cracks.begin(), r.cracks.end(), [](auto& a, auto& b) { return a.links < b.links; });
   const double crack_area = (biggest.z_max_m - biggest.z_min_m - 0.010) * 0.89e-3;
-  EXPECT_GT(opened_area, 0.5 * crack_area);
-  EXPECT_LT(opened_area, 3.0 * crack_area);
+  EXPECT_GT(opened_area + dropped_area, 0.5 * crack_area);
+  EXPECT_LT(opened_area + dropped_area, 3.0 * crack_area);
   // The work done on the ties covers the energy dissipated by the opened ones (the rest holds in ties
   // still softening or unloaded).
   EXPECT_GE(sim.solid->energies().cohesive_J, 0.99 * Gc * opened_area);
@@ -411,10 +412,10 @@ TEST(Fracture, CohesiveNotchedTubeDissipatesTheFractureEnergy) {
   std::printf("ties: largest omega dt on the unloading branch %.3f (%.3f with q_u = 0.1 q_c alone)\n",
               omega_dt_max, omega_dt_plain_max);
   std::printf(
-      "cohesive: %zu ties, %zu open, opened area %.3g mm^2 (axial crack %.3g mm^2), dissipated %.3g J, "
-      "work %.3g J, G_c A_open %.3g J\n",
-      coh.inserted(), coh.opened(), 1e6 * opened_area, 1e6 * crack_area, coh.dissipated_J(),
-      sim.solid->energies().cohesive_J, Gc * opened_area);
+      "cohesive: %zu ties, %zu open (%zu dropped shut), opened area %.3g mm^2 (+ %.3g dropped; axial crack "
+      "%.3g mm^2), dissipated %.3g J, work %.3g J, G_c A_open %.3g J\n",
+      coh.inserted(), coh.opened(), coh.dropped(), 1e6 * opened_area, 1e6 * dropped_area, 1e6 * crack_area,
+      coh.dissipated_J(), sim.solid->energies().cohesive_J, Gc * opened_area);
 }
 
 // Membrane kept, bending removed: an elastic tube is put into (a) a uniform radial expansion x = (1+e)X in

@@ -79,8 +79,9 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
       // Shut past its unloading branch by a whole critical opening: the faces have moved across the pattern
       // (interpenetrated, or torn out of its plane), where the tie carries nothing, by the law's own length
       // scale. It is dropped as open (no force to release: φ = 0 here), and will not reload.
-      t.open = true;
+      t.open = t.dropped = true;
       ++opened_;
+      ++dropped_;
       opened.emplace_back(t.link_begin, t.link_end);
       continue;
     }
@@ -114,7 +115,7 @@ void CohesiveZones::save_state(StateArchive& a) const {
     x0.insert(x0.end(), t.x0_m.begin(), t.x0_m.end());
     offset.push_back(static_cast<std::int64_t>(particle.size()));
     scalars.insert(scalars.end(), {t.norm_N, t.q_critical_m, t.q_max_m, t.area_m2, t.q_unload_m});
-    links.insert(links.end(), {t.link_begin, t.link_end, t.open ? 1 : 0});
+    links.insert(links.end(), {t.link_begin, t.link_end, t.dropped ? 2 : t.open ? 1 : 0});  // 2: dropped
   }
   a.put("cohesive.tie_offset", std::move(offset));
   a.put("cohesive.particle", std::move(particle));
@@ -150,6 +151,7 @@ void CohesiveZones::restore_state(const StateArchive& a, const std::vector<doubl
   const auto& links = a.get<std::int64_t>("cohesive.tie_links_open", 3, T);
   ties_.clear();
   active_.clear();
+  dropped_ = 0;
   for (std::size_t d = 0; d < T; ++d) {
     CohesiveTie t;
     for (auto k = offset[d]; k < offset[d + 1]; ++k) {
@@ -171,6 +173,8 @@ void CohesiveZones::restore_state(const StateArchive& a, const std::vector<doubl
     t.link_begin = links[3 * d];
     t.link_end = links[3 * d + 1];
     t.open = links[3 * d + 2] != 0;
+    t.dropped = links[3 * d + 2] == 2;
+    dropped_ += t.dropped;
     if (!t.open) active_.push_back(d);
     ties_.push_back(std::move(t));
   }

@@ -51,7 +51,8 @@ struct CohesiveTie {
   double q_unload_m = 0;  // q_u
   double area_m2 = 0;
   std::int64_t link_begin = 0, link_end = 0;  // the disc's links in LinkBreaker::broken()
-  bool open = false;                          // D reached 1: the faces are free
+  bool open = false;                          // D reached 1, or dropped: the faces are free
+  bool dropped = false;  // opened by being shut past q_max − q_u − q_c, not by softening
 };
 
 class CohesiveZones {
@@ -76,7 +77,8 @@ class CohesiveZones {
 
   std::size_t active() const { return active_.size(); }
   std::size_t inserted() const { return ties_.size(); }
-  std::size_t opened() const { return opened_; }
+  std::size_t opened() const { return opened_; }  // dropped ones included
+  std::size_t dropped() const { return dropped_; }
   // Energy dissipated by the softening so far: Σ |R| q_c (D − D²/2) (the elastic unloading branch stores
   // and returns energy; it is not counted here).
   double dissipated_J() const;
@@ -94,7 +96,7 @@ class CohesiveZones {
   double energy_J_m2_;
   std::vector<CohesiveTie> ties_;
   std::vector<std::size_t> active_;  // ties not yet open
-  std::size_t opened_ = 0;
+  std::size_t opened_ = 0, dropped_ = 0;
 };
 
 }  // namespace detfrac::fracture

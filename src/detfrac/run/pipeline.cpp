@@ -311,6 +311,7 @@ void add_fracture_summary(const Case& c, const FractureModel& f, const solid::So
     cj["energy_J_m2"] = f.cohesive->energy_J_m2();
     cj["ties"] = f.cohesive->inserted();
     cj["open_ties"] = f.cohesive->opened();
+    cj["dropped_ties"] = f.cohesive->dropped();
     cj["dissipated_J"] = f.cohesive->dissipated_J();
     cj["work_J"] = sol.energies().cohesive_J;
   }
