@@ -1,10 +1,9 @@
 // test_cohesive.cpp — the cohesive ties of fracture/cohesive.* (Camacho & Ortiz 1996 linear softening on the
 // generalised opening q of a tie's force pattern) against exact statements:
-//  * objectivity: a rigid motion (rotation by any angle, plus a translation) neither opens nor closes a tie,
-//    and its force turns with it, f_k = Q R_k (until session 8 it did neither: a flap turned by α moved q by
-//    about (1 − cos α) times the tie's size, and the force kept its original direction);
-//  * the law: an opening s along the pattern gives q = s, the force (1 − s/q_c) R_k, and the tie opens fully
-//    at s = q_c — also after a rigid rotation on top of the opening;
+//  * a translation (Σ R = 0) neither opens nor closes a tie (the law is not objective under rotation: R stays
+//    fixed in space; cohesive.hpp says why a co-rotated tie was taken out);
+//  * the law: an opening s along the pattern gives the force (1 − s/q_c) R_k, and the tie opens fully at
+//    s = q_c;
 //  * a tie shut past its unloading branch (q < q_max − q_u) carries nothing, and one shut a whole q_c further
 //    is dropped as open.
 #include <gtest/gtest.h>
@@ -71,23 +70,15 @@ const double kG = 12e3;  // J/m^2
 
 }  // namespace
 
-TEST(Cohesive, RigidMotionNeitherOpensNorClosesATieAndTurnsItsForce) {
-  for (double angle_deg : {20.0, 90.0, 170.0}) {
-    CohesiveZones z(kG);
-    z.insert(box_tie());
-    const auto& t = z.ties().front();
-    const Eigen::Matrix3d Q =
-        Eigen::AngleAxisd(angle_deg * std::numbers::pi / 180, Eigen::Vector3d(0.3, -0.5, 0.8).normalized())
-            .toRotationMatrix();
-    const auto x = moved(t, 0.0, Q, Eigen::Vector3d(4e-3, -2e-3, 7e-3));
-    EXPECT_NEAR(CohesiveZones::opening(t, x, CohesiveZones::tie_rotation(t, x)), 0.0, 1e-12 * t.q_critical_m)
-        << angle_deg << " deg";
-    const auto a = apply_tie(z, x);
-    EXPECT_FALSE(a.opened);
-    for (std::size_t k = 0; k < x.size(); ++k)
-      EXPECT_LT((a.f[k] - Q * t.force_N[k]).norm(), 1e-9 * t.force_N[k].norm()) << "particle " << k;
-    EXPECT_LT(z.ties().front().q_max_m, 1e-12 * t.q_critical_m) << "no damage from a rigid motion";
-  }
+TEST(Cohesive, ATranslationNeitherOpensNorClosesATie) {
+  CohesiveZones z(kG);
+  z.insert(box_tie());
+  const auto& t = z.ties().front();
+  const auto a = apply_tie(z, moved(t, 0.0, Eigen::Matrix3d::Identity(), Eigen::Vector3d(4e-3, -2e-3, 7e-3)));
+  EXPECT_FALSE(a.opened);
+  for (std::size_t k = 0; k < a.f.size(); ++k)
+    EXPECT_LT((a.f[k] - t.force_N[k]).norm(), 1e-9 * t.force_N[k].norm()) << "particle " << k;
+  EXPECT_LT(z.ties().front().q_max_m, 1e-12 * t.q_critical_m) << "Σ R = 0: no damage from a translation";
 }
 
 TEST(Cohesive, OpeningSoftensLinearlyAndOpensAtTheCriticalOpening) {
@@ -97,18 +88,17 @@ TEST(Cohesive, OpeningSoftensLinearlyAndOpensAtTheCriticalOpening) {
   // q_c = 2 G_c A / |R|: the work to open the tie, ½ |R| q_c, is G_c A.
   const double nR = std::sqrt(8.0) * 100.0;
   ASSERT_NEAR(t.q_critical_m, 2 * kG * 2e-6 / nR, 1e-15);
-  const Eigen::Matrix3d Q = Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  for (const auto& rot : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), Q}) {
+  {
     CohesiveZones zz(kG);
     zz.insert(box_tie());
     const auto& tt = zz.ties().front();
+    const Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
     const double s = 0.4 * tt.q_critical_m;
     const auto x = moved(tt, s, rot, Eigen::Vector3d(1e-3, 0, 0));
-    EXPECT_NEAR(CohesiveZones::opening(tt, x, CohesiveZones::tie_rotation(tt, x)), s, 1e-9 * s);
     const auto a = apply_tie(zz, x);
     EXPECT_FALSE(a.opened);
     for (std::size_t k = 0; k < x.size(); ++k)
-      EXPECT_LT((a.f[k] - 0.6 * (rot * tt.force_N[k])).norm(), 1e-6 * 100.0) << "(1 − D) Q R, D = 0.4";
+      EXPECT_LT((a.f[k] - 0.6 * tt.force_N[k]).norm(), 1e-6 * 100.0) << "(1 − D) R, D = 0.4";
     const auto x_open = moved(tt, 1.0001 * tt.q_critical_m, rot, Eigen::Vector3d::Zero());
     EXPECT_TRUE(apply_tie(zz, x_open).opened) << "open at q = q_c";
   }

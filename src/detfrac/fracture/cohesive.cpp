@@ -1,8 +1,6 @@
 // cohesive.cpp — the extrinsic linear cohesive ties (see cohesive.hpp; Camacho & Ortiz 1996).
 #include "detfrac/fracture/cohesive.hpp"
 
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
@@ -25,47 +23,15 @@ void CohesiveZones::insert(CohesiveTie tie) {
   ties_.push_back(std::move(tie));
 }
 
-Eigen::Matrix3d CohesiveZones::tie_rotation(const CohesiveTie& t, const std::vector<Eigen::Vector3d>& x) {
-  // Kabsch: the rotation Q minimising Σ w_k |(x_k − c) − Q (x0_k − c0)|², weights w_k = |R_k| (the
-  // particles the tie pulls on), from the SVD of H = Σ w_k (x_k − c)(x0_k − c0)ᵀ = U Σ Vᵀ: Q = U diag(1, 1,
-  // det(U Vᵀ)) Vᵀ. Coplanar or collinear ties leave H rank-deficient; the SVD still gives a proper rotation.
-  Eigen::Vector3d c = Eigen::Vector3d::Zero(), c0 = Eigen::Vector3d::Zero();
-  double wsum = 0;
-  for (std::size_t k = 0; k < t.particle.size(); ++k) {
-    const double w = t.force_N[k].norm();
-    c += w * x[static_cast<std::size_t>(t.particle[k])];
-    c0 += w * t.x0_m[k];
-    wsum += w;
-  }
-  if (!(wsum > 0)) return Eigen::Matrix3d::Identity();
-  c /= wsum;
-  c0 /= wsum;
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (std::size_t k = 0; k < t.particle.size(); ++k)
-    H +=
-        t.force_N[k].norm() * (x[static_cast<std::size_t>(t.particle[k])] - c) * (t.x0_m[k] - c0).transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return svd.matrixU() * D * svd.matrixV().transpose();
-}
-
-double CohesiveZones::opening(const CohesiveTie& t, const std::vector<Eigen::Vector3d>& x,
-                              const Eigen::Matrix3d& Q) {
-  // q = Σ R_k · (Qᵀ x_k − x0_k) / |R|: Σ R_k = 0, so a translation drops out, and Q takes out the rotation.
-  double q = 0;
-  for (std::size_t k = 0; k < t.particle.size(); ++k)
-    q += t.force_N[k].dot(Q.transpose() * x[static_cast<std::size_t>(t.particle[k])] - t.x0_m[k]);
-  return q / t.norm_N;
-}
-
 void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Vector3d>& f,
                                std::vector<std::pair<std::int64_t, std::int64_t>>& opened) {
   std::size_t keep = 0;
   for (std::size_t a = 0; a < active_.size(); ++a) {
     CohesiveTie& t = ties_[active_[a]];
-    const Eigen::Matrix3d Q = tie_rotation(t, x);
-    const double q = opening(t, x, Q);
+    double q = 0;
+    for (std::size_t k = 0; k < t.particle.size(); ++k)
+      q += t.force_N[k].dot(x[static_cast<std::size_t>(t.particle[k])] - t.x0_m[k]);
+    q /= t.norm_N;
     t.q_max_m = std::max(t.q_max_m, q);
     const double D = t.q_max_m / t.q_critical_m;
     if (D >= 1) {
@@ -89,7 +55,7 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     const double scale = (1 - D) * phi;
     if (scale > 0)
       for (std::size_t k = 0; k < t.particle.size(); ++k)
-        f[static_cast<std::size_t>(t.particle[k])] += scale * (Q * t.force_N[k]);
+        f[static_cast<std::size_t>(t.particle[k])] += scale * t.force_N[k];
     active_[keep++] = active_[a];
   }
   active_.resize(keep);

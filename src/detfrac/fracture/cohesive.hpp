@@ -8,7 +8,7 @@
 // On a particle discretisation the disc of particle K breaks a set of links, and the rebuild of the shape
 // functions removes the force R_i those links carried on each nearby particle i (R = f_int before − after,
 // at the same positions; Σ R_i = 0). A tie keeps that force field and lets it soften:
-//   f_coh,i = (1 − D) φ(q) Q R_i,   q = Σ_i R_i · (Qᵀ x_i − x_i,0) / |R|,   |R|² = Σ_i |R_i|²,
+//   f_coh,i = (1 − D) φ(q) R_i,   q = Σ_i R_i · (x_i − x_i,0) / |R|,   |R|² = Σ_i |R_i|²,
 // q the generalised opening conjugate to the tie's force pattern (R resists opening, so q grows as the
 // crack faces part), D = max(q)/q_c the damage, and q_c = 2 G_c A / |R| so that the work to open the tie
 // fully, ∫ (1 − q/q_c)|R| dq = ½ |R| q_c, is G_c times the disc's crack area A. Unloading (q < max q) is
@@ -24,12 +24,15 @@
 // opening, where it carries nothing) is dropped as open: its faces have moved across the pattern — on the
 // Chao flaps, torn out of the wall's plane (mode III), which the in-plane pattern does not see — and before
 // session 8 such ties stayed shut with their links stretched by millimetres, joining the two sides in the
-// severance test. Q is the tie's rotation since insertion (the best-fit rotation of its particles, Kabsch),
-// which makes the law objective: a rigid motion neither opens nor closes a tie, and its force turns with it.
-// (Until session 8 R stayed fixed in space and q = Σ R_i·(x_i − x_i,0)/|R|: a rotation α of the tie's
-// neighbourhood moved q by about (1 − cos α) times its size, which on a flap turned by 20° is hundreds of µm
-// against q_c of 7–50 µm. At 0.8 ms on the 3 in at 34.6k, 730 ties had not opened, with a median rotation of
-// 22° and a median q of −12 q_c, while their links had stretched by a median 2.3 mm: faces apart, ties shut.)
+// severance test and keeping their links out of the crack map.
+// The force is exactly f = (1 − D) φ |R| ∂q/∂x, so the tie's work is the area under its traction-opening
+// path. The law is not objective: R stays fixed in space, and a rotation α of the tie's neighbourhood moves q
+// by about (1 − cos α) times its size (hundreds of µm on a Chao flap turned by 20°, against q_c of 7–50 µm;
+// at 0.8 ms on the 3 in at 34.6k, 730 shut ties had turned by a median 22°). A co-rotated tie (q and R in the
+// frame of the tie's best-fit rotation Q, Kabsch) was tried in session 8: with f = (1 − D) φ Q R, which drops
+// ∂Q/∂x, it is not work-conjugate, and on the 3 in Chao case its ties did −13.6 J of work by 0.8 ms (energy
+// into the flaps) while the internal work fell by 58 J within 50 µs. It was taken out; an objective and
+// conjugate tie needs the derivative of the polar rotation.
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
@@ -69,11 +72,6 @@ class CohesiveZones {
   // ranges of ties that opened fully in this call to `opened`.
   void add_forces(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Vector3d>& f,
                   std::vector<std::pair<std::int64_t, std::int64_t>>& opened);
-  // The tie's rotation since insertion (the best-fit rotation of its particles, weighted by |R_k|) and its
-  // opening q measured in the frame that rotation carries along.
-  static Eigen::Matrix3d tie_rotation(const CohesiveTie& t, const std::vector<Eigen::Vector3d>& x);
-  static double opening(const CohesiveTie& t, const std::vector<Eigen::Vector3d>& x,
-                        const Eigen::Matrix3d& Q);
 
   std::size_t active() const { return active_.size(); }
   std::size_t inserted() const { return ties_.size(); }
