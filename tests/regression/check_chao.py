@@ -15,20 +15,21 @@ the 0.59 ms of the 280k run). What is physics and what is baseline:
     after the front reached it. Both tips stay below the Rayleigh speed (2876 m/s); neither side severs by 0.4 ms.
   * against the experiment (reference_data.md §1c, 2 in): the crack farther from the detonation (downstream)
     turns round the tube, to at least 45 deg of arc. (The experiment's branched both ways; ours did in 6 of
-    the 7 ensemble runs below, so branching is reported, not asserted: the 0.7998 run's turned one way.)
+    the 7 ensemble runs below, so branching is reported, not asserted.)
   * regression baseline, a stated chaos band: the axial crack lengths past each notch end at 0.4 ms must lie
     within the range of an ensemble of seven runs of the shipped case whose step differs by at most 0.04 %
     (time.safety 0.7997 ... 0.8003; docs/validation.md, "Regression run"), widened by two lattice rings
-    (3.16 mm) each way. The runs gave 28.4 / 28.4 / 48.9 / 33.1 / 44.2 / 44.2 / 37.9 mm upstream (mean 37.9,
-    sd 8.2) and 25.2 / 28.4 / 44.2 / 34.7 / 69.5 / 34.7 / 34.7 mm downstream (mean 38.8, sd 14.8); the shipped
-    deck gives 28.4 / 25.2. A 0.01 % change of the step is far below any physical or discretisation effect,
-    so the spread is how far rounding-level detail moves a crack of this model at 34.6k particles, and a
-    tighter band would test rounding. Why the values are right: the thread count does not enter (2 threads
-    reproduce the 1-thread run to the last digit); the tips leave the notch ends at about 0.22 ms, so 25-70 mm
-    is a mean speed of 140-390 m/s, below 0.15 c_R, the range of dynamic ductile crack growth; no measured
-    Chao crack speed exists to compare with (reference_data.md §1c: NOT FOUND). The ensemble came from main
-    after session 7 (the fracture dynamics unchanged since; earlier baselines: 40 / 27 mm from 3 runs of the
-    session-6 code, 50.5 / 53.7 mm from the code before mass scaling).
+    (3.16 mm) each way. With the code of session 8 (dropped cohesive ties) the runs gave
+    31.5 / 31.5 / 26.8 / 28.4 / 36.3 / 34.7 / 36.3 mm upstream (mean 32.2, sd 3.7) and
+    28.4 / 18.9 / 22.0 / 31.5 / 47.3 / 31.5 / 64.7 mm downstream (mean 34.9, sd 16.0); the shipped deck
+    (safety 0.8, the first of each list) gives 31.5 / 28.4. A 0.01 % change of the step is far below any
+    physical or discretisation effect, so the spread is how far rounding-level detail moves a crack of this
+    model at 34.6k particles, and a tighter band would test rounding. Why the values are right: the thread
+    count does not enter (2 threads reproduce the 1-thread run to the last digit); the tips leave the notch
+    ends at about 0.22 ms, so 19-65 mm is a mean speed of 100-360 m/s, below 0.13 c_R, the range of dynamic
+    ductile crack growth; no measured Chao crack speed exists to compare with (reference_data.md §1c: NOT
+    FOUND). Earlier baselines: 28.4-48.9 / 25.2-69.5 mm from 7 runs of the code before dropped ties; 40 / 27 mm
+    from 3 runs of the session-6 code; 50.5 / 53.7 mm from the code before mass scaling.
 """
 import json
 import sys
@@ -43,11 +44,11 @@ RING_M = 3.16e-3
 
 # The chaos band: (ensemble minimum, maximum) in metres, widened by BAND_RINGS lattice rings each way.
 ENSEMBLE = {
-    "upstream_axial_length_m": (28.4e-3, 48.9e-3),
-    "downstream_axial_length_m": (25.2e-3, 69.5e-3),
+    "upstream_axial_length_m": (26.8e-3, 36.3e-3),
+    "downstream_axial_length_m": (18.9e-3, 64.7e-3),
 }
 BAND_RINGS = 2
-MIN_TURN_DEG = 45.0  # downstream circumferential extent: every ensemble run reached 50 deg or more
+MIN_TURN_DEG = 45.0  # downstream circumferential extent: every ensemble run reached 54 deg or more
 CJ_SPEED_M_S = 2402.1  # reference_data.md §2, 180 kPa
 NOTCH_LENGTH_M = 50.8e-3
 BREATHING_PERIOD_S = 25e-6  # 2 pi R / c_0, R = 20.2 mm, c_0 = 5040 m/s
