@@ -8,9 +8,7 @@
 //    is dropped as open.
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include "detfrac/fracture/cohesive.hpp"
@@ -54,15 +52,14 @@ Applied apply_tie(CohesiveZones& z, const std::vector<Eigen::Vector3d>& x) {
 }
 
 // Positions after an opening s along the pattern (each particle moves by s R_k/|R|, so that
-// q = Σ R_k·(s R_k/|R|)/|R| = s; on the box a pure stretch along x, whose best-fit rotation is I), then the
-// rigid motion x ↦ Q x + shift.
-std::vector<Eigen::Vector3d> moved(const CohesiveTie& t, double s_m, const Eigen::Matrix3d& Q,
-                                   const Eigen::Vector3d& shift_m) {
+// q = Σ R_k·(s R_k/|R|)/|R| = s; on the box a pure stretch along x), then a translation.
+std::vector<Eigen::Vector3d> moved(const CohesiveTie& t, double s_m,
+                                   const Eigen::Vector3d& shift_m = Eigen::Vector3d::Zero()) {
   double n2 = 0;
   for (const auto& r : t.force_N) n2 += r.squaredNorm();
   std::vector<Eigen::Vector3d> x;
   for (std::size_t k = 0; k < t.particle.size(); ++k)
-    x.push_back(Q * (t.x0_m[k] + s_m * t.force_N[k] / std::sqrt(n2)) + shift_m);
+    x.push_back(t.x0_m[k] + s_m * t.force_N[k] / std::sqrt(n2) + shift_m);
   return x;
 }
 
@@ -74,7 +71,7 @@ TEST(Cohesive, ATranslationNeitherOpensNorClosesATie) {
   CohesiveZones z(kG);
   z.insert(box_tie());
   const auto& t = z.ties().front();
-  const auto a = apply_tie(z, moved(t, 0.0, Eigen::Matrix3d::Identity(), Eigen::Vector3d(4e-3, -2e-3, 7e-3)));
+  const auto a = apply_tie(z, moved(t, 0.0, Eigen::Vector3d(4e-3, -2e-3, 7e-3)));
   EXPECT_FALSE(a.opened);
   for (std::size_t k = 0; k < a.f.size(); ++k)
     EXPECT_LT((a.f[k] - t.force_N[k]).norm(), 1e-9 * t.force_N[k].norm()) << "particle " << k;
@@ -88,20 +85,12 @@ TEST(Cohesive, OpeningSoftensLinearlyAndOpensAtTheCriticalOpening) {
   // q_c = 2 G_c A / |R|: the work to open the tie, ½ |R| q_c, is G_c A.
   const double nR = std::sqrt(8.0) * 100.0;
   ASSERT_NEAR(t.q_critical_m, 2 * kG * 2e-6 / nR, 1e-15);
-  {
-    CohesiveZones zz(kG);
-    zz.insert(box_tie());
-    const auto& tt = zz.ties().front();
-    const Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
-    const double s = 0.4 * tt.q_critical_m;
-    const auto x = moved(tt, s, rot, Eigen::Vector3d(1e-3, 0, 0));
-    const auto a = apply_tie(zz, x);
-    EXPECT_FALSE(a.opened);
-    for (std::size_t k = 0; k < x.size(); ++k)
-      EXPECT_LT((a.f[k] - 0.6 * tt.force_N[k]).norm(), 1e-6 * 100.0) << "(1 − D) R, D = 0.4";
-    const auto x_open = moved(tt, 1.0001 * tt.q_critical_m, rot, Eigen::Vector3d::Zero());
-    EXPECT_TRUE(apply_tie(zz, x_open).opened) << "open at q = q_c";
-  }
+  const double s = 0.4 * t.q_critical_m;
+  const auto a = apply_tie(z, moved(t, s, Eigen::Vector3d(1e-3, 0, 0)));
+  EXPECT_FALSE(a.opened);
+  for (std::size_t k = 0; k < a.f.size(); ++k)
+    EXPECT_LT((a.f[k] - 0.6 * t.force_N[k]).norm(), 1e-6 * 100.0) << "(1 − D) R, D = 0.4";
+  EXPECT_TRUE(apply_tie(z, moved(t, 1.0001 * t.q_critical_m)).opened) << "open at q = q_c";
 }
 
 TEST(Cohesive, ATieShutByACriticalOpeningPastItsUnloadingBranchIsDropped) {
@@ -111,15 +100,12 @@ TEST(Cohesive, ATieShutByACriticalOpeningPastItsUnloadingBranchIsDropped) {
     const auto& t = z.ties().front();
     const double qc = t.q_critical_m, qu = t.q_unload_m;
     ASSERT_GT(qu, 0);
-    EXPECT_FALSE(
-        apply_tie(z, moved(t, 0.3 * qc, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero())).opened);
+    EXPECT_FALSE(apply_tie(z, moved(t, 0.3 * qc)).opened);
     // Back below the unloading branch: no force, still shut.
-    const auto shut = apply_tie(
-        z, moved(t, 0.3 * qc - qu - 0.5 * qc, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()));
+    const auto shut = apply_tie(z, moved(t, 0.3 * qc - qu - 0.5 * qc));
     EXPECT_FALSE(shut.opened);
     for (const auto& f : shut.f) EXPECT_EQ(f.norm(), 0.0) << "a shut tie carries nothing";
-    const auto a = apply_tie(
-        z, moved(t, 0.3 * qc - qu - past * qc, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()));
+    const auto a = apply_tie(z, moved(t, 0.3 * qc - qu - past * qc));
     EXPECT_EQ(a.opened, past > 1) << past << " q_c past the unloading branch";
     EXPECT_EQ(z.ties().front().dropped, past > 1);
     EXPECT_EQ(z.dropped(), past > 1 ? 1u : 0u);

@@ -243,15 +243,19 @@ void write_snapshot(const Case& c, const Setup& s, const solid::Solid& sol, cons
   pvd.add(sol.time_s(), name);
 }
 
+// atan2(y, x) in degrees, in [0, 360): the angle convention of crack_map.csv and ligament.csv.
+double theta_deg_0_360(const Eigen::Vector3d& x) {
+  const double th = std::atan2(x.y(), x.x()) * 180 / std::numbers::pi;
+  return th < 0 ? th + 360 : th;
+}
+
 // One row per separated link: reference midpoint (z, θ in [0, 360), r) and the time its faces came apart.
 void write_crack_map(const fracture::LinkBreaker& br, const fs::path& path) {
   io::CsvTable t({"z_m", "theta_deg", "r_m", "time_s"});
   for (const auto& l : br.broken()) {
     if (!std::isfinite(l.separated_s)) continue;
     const auto& m = l.midpoint_m;
-    double th = std::atan2(m.y(), m.x()) * 180 / std::numbers::pi;
-    if (th < 0) th += 360;
-    t.add_row({m.z(), th, std::hypot(m.x(), m.y()), l.separated_s});
+    t.add_row({m.z(), theta_deg_0_360(m), std::hypot(m.x(), m.y()), l.separated_s});
   }
   t.write(path);
 }
@@ -295,9 +299,7 @@ void add_fracture_summary(const Case& c, const FractureModel& f, const solid::So
     for (const auto& [cut, side] : {std::pair{&cut_up, -1.0}, std::pair{&cut_down, 1.0}})
       for (auto i : *cut) {
         const auto& x = X[static_cast<std::size_t>(i)];
-        double th = std::atan2(x.y(), x.x()) * 180 / std::numbers::pi;
-        if (th < 0) th += 360;
-        t.add_row({x.z(), th, std::hypot(x.x(), x.y()), side});
+        t.add_row({x.z(), theta_deg_0_360(x), std::hypot(x.x(), x.y()), side});
       }
     t.write(ligament_csv);
   }
