@@ -1,13 +1,17 @@
 #!/usr/bin/python3
-"""convergence_maps.py — the crack maps of several runs of one Chao case at different resolutions, side by
-side on the same axes (docs/validation.md, convergence study): the broken links of crack_map.csv separated by
-T_S, unrolled (angle from the notch line against z, reference configuration), coloured by the time they broke,
-zoomed on the notch and one notch length either side of it (wider if a crack runs farther).
+"""convergence_maps.py — the crack maps of several Chao runs side by side (docs/validation.md: the convergence
+study, one case at several resolutions; the threshold study, the three notches at several threshold factors):
+the broken links of crack_map.csv separated by T_S, unrolled (angle from the notch line against z, reference
+configuration), coloured by the time they broke, zoomed on the notch and one notch length either side of it
+(wider if a crack runs farther).
 
     /usr/bin/python3 scripts/validation/convergence_maps.py OUT_DIR [OUT_DIR ...] --out PNG [--until T_S]
+                     [--columns N]
 
-Each panel is titled with its particle count and the crack numbers of chao_metrics.py at T_S (axial length
-past each notch end, circumferential extent; up / down), so the picture and the table read the same.
+Each panel is titled with its case, particle count, threshold factor and the crack numbers of chao_metrics.py at
+T_S (axial length past each notch end, circumferential extent; up / down), so the picture and the table read the
+same. With --columns the panels fill a grid row by row (N per row); panels of the same notch length share their
+z axis, and all share one colour scale.
 """
 import sys
 from pathlib import Path
@@ -30,7 +34,8 @@ def main(argv):
         return 2
     png = Path(argv[argv.index("--out") + 1])
     until = float(argv[argv.index("--until") + 1]) if "--until" in argv else None
-    values = {str(png), argv[argv.index("--until") + 1] if "--until" in argv else None}
+    columns = int(argv[argv.index("--columns") + 1]) if "--columns" in argv else None
+    values = {str(png)} | {argv[argv.index(o) + 1] for o in ("--until", "--columns") if o in argv}
     outs = [Path(a) for a in argv if not a.startswith("--") and a not in values]
     if not outs:
         print(__doc__)
@@ -42,40 +47,50 @@ def main(argv):
         t_end = until if until is not None else float(cm["t"].max()) if len(cm["t"]) else 0.0
         keep = cm["t"] <= t_end
         runs.append((o, info, {k: v[keep] for k, v in cm.items()}, metrics(o, until)))
-    info0 = runs[0][1]
-    # The notch and one notch length either side, widened to every run's broken links.
-    z_all = np.concatenate([cm["z"] for _, _, cm, _ in runs] + [np.array([info0["zc"]])])
-    zlo = min(info0["zc"] - 1.5 * info0["ln"], float(z_all.min())) - 0.01
-    zhi = max(info0["zc"] + 1.5 * info0["ln"], float(z_all.max())) + 0.01
+    # Per notch length: the notch and one notch length either side, widened to those runs' broken links.
+    zlim = {}
+    for ln in {info["ln"] for _, info, _, _ in runs}:
+        same = [(info, cm) for _, info, cm, _ in runs if info["ln"] == ln]
+        zc = same[0][0]["zc"]
+        z_all = np.concatenate([cm["z"] for _, cm in same] + [np.array([zc])])
+        zlim[ln] = (min(zc - 1.5 * ln, float(z_all.min())) - 0.01, max(zc + 1.5 * ln, float(z_all.max())) + 0.01)
     t_all = np.concatenate([cm["t"] for _, _, cm, _ in runs if len(cm["t"])] or [np.zeros(1)])
     vmin, vmax = 1e6 * float(t_all.min()), 1e6 * float(t_all.max())
     if vmax <= vmin:
         vmax = vmin + 1
-    fig, axes = plt.subplots(1, len(runs), figsize=(4.2 * len(runs) + 1.2, 5.2), sharey=True, squeeze=False)
+    ncol = columns or len(runs)
+    nrow = -(-len(runs) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol + 1.2, 5.2 * nrow), sharey=True, squeeze=False)
+    if nrow > 1:
+        fig.subplots_adjust(hspace=0.38)
+    for ax in axes.flat[len(runs):]:
+        ax.set_visible(False)
     sc = None
-    for ax, (o, info, cm, m) in zip(axes[0], runs):
+    for ax, (o, info, cm, m) in zip(axes.flat, runs):
         th = fracture.rel_deg(cm["theta"], info["th0_deg"])
         if len(cm["z"]):
             sc = ax.scatter(1e3 * cm["z"], th, c=1e6 * cm["t"], s=3, cmap="viridis", vmin=vmin, vmax=vmax, lw=0,
                             rasterized=True)
         z0, z1 = info["zc"] - 0.5 * info["ln"], info["zc"] + 0.5 * info["ln"]
         ax.plot([1e3 * z0, 1e3 * z1], [0, 0], color="k", lw=3, solid_capstyle="butt")
-        ax.set_xlim(1e3 * zlo, 1e3 * zhi)
+        ax.set_xlim(1e3 * zlim[info["ln"]][0], 1e3 * zlim[info["ln"]][1])
         ax.set_ylim(-180, 180)
         ax.set_yticks(np.arange(-180, 181, 45))
         ax.grid(alpha=0.25)
         ax.set_xlabel("z (mm)")
         up, dn = m["upstream"], m["downstream"]
         sev = "/".join("severed" if m[f"severed_{s}"] else "–" for s in ("upstream", "downstream"))
-        ax.set_title(f"{m['nodes']:,} particles ({1e3 * info['spacing']:.2f} mm)\n"
+        k = fracture.deck_value((o / "resolved.toml").read_text(), "fracture", "threshold_factor")
+        ax.set_title(f"{m['case']}, {m['nodes']:,} particles ({1e3 * info['spacing']:.2f} mm), k = {k:g}\n"
                      f"axial {1e3 * up['axial_length_m']:.0f} / {1e3 * dn['axial_length_m']:.0f} mm, "
                      f"{up['circumferential_extent_deg']:.0f} / {dn['circumferential_extent_deg']:.0f}°, {sev}",
                      fontsize=10)
-    axes[0][0].set_ylabel("θ − θ_notch (deg)")
+    for row in axes:
+        row[0].set_ylabel("θ − θ_notch (deg)")
     if sc is not None:
-        fig.colorbar(sc, ax=list(axes[0]), label="time the link broke (µs)", fraction=0.02, pad=0.01)
+        fig.colorbar(sc, ax=list(axes.flat), label="time the link broke (µs)", fraction=0.02, pad=0.01)
     t_lbl = f"links separated by t = {1e3 * until:.3g} ms" if until is not None else "links separated by the end"
-    fig.suptitle(f"{runs[0][3]['case']}, {t_lbl} (black bar: the notch; detonation left to right; "
+    fig.suptitle(f"{t_lbl} (black bar: the notch; detonation left to right; "
                  "up / down: either side of the notch)", fontsize=11)
     png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(png, dpi=110, bbox_inches="tight")
