@@ -590,6 +590,10 @@ double smoothstep(double s) {
 
 TEST(Fracture, ErosionMakesFailedMaterialStressFreeAndCutsItLoose) {
   std::vector<std::string> sets = kStretchedTube;
+  // A uniform internal pressure, so that the eroded inner-surface particles would be driven by it (they
+  // must not be: a fragment has left the wall).
+  sets.push_back("load.source=\"static\"");
+  sets.push_back("load.pressure=\"5 MPa\"");
   Sim sim(sets);
   const auto& X = sim.setup.tube.position_m;
   const std::size_t n = X.size();
@@ -628,12 +632,34 @@ TEST(Fracture, ErosionMakesFailedMaterialStressFreeAndCutsItLoose) {
     if (sim.solid->eroded(i)) {
       EXPECT_EQ(sim.breaker->damage(i), 1.0) << "an eroded particle kept links";
     }
+  // Cut loose, an eroded particle is a fragment: no stress, no links, no gas pressure, so it coasts. Its
+  // velocity over the next 20 steps must not change, where the pressure on an inner-surface particle would
+  // add p A Δt / m.
+  const auto& tube = sim.setup.tube;
+  std::vector<std::pair<std::size_t, double>> inner_eroded;  // particle, its pressure force p A (N)
+  for (std::size_t k = 0; k < tube.inner.size(); ++k) {
+    const auto i = static_cast<std::size_t>(tube.inner[k]);
+    if (sim.solid->eroded(i)) inner_eroded.emplace_back(i, 5e6 * tube.inner_area_m2[k]);
+  }
+  ASSERT_GT(inner_eroded.size(), 10u) << "premise: eroded particles on the loaded inner surface";
+  const std::vector<Eigen::Vector3d> v_before = sim.solid->velocity();
+  const double t_before = sim.solid->time_s();
   for (int k = 0; k < 20; ++k) sim.solid->step(sim.timers);
+  const double elapsed_s = sim.solid->time_s() - t_before;
+  double worst = 0;  // largest velocity change of a fragment / the one the pressure would give it
+  for (const auto& [i, force_N] : inner_eroded) {
+    EXPECT_TRUE(sim.solid->detached(i));
+    worst = std::max(worst, (sim.solid->velocity()[i] - v_before[i]).norm() /
+                                (force_N * elapsed_s / sim.solid->particle_mass_kg(i)));
+  }
+  EXPECT_LT(worst, 1e-9) << "a fragment on the inner surface was still driven (by the pressure or a force)";
   bool finite = true;
   for (const auto& v : sim.solid->velocity()) finite = finite && v.allFinite();
   EXPECT_TRUE(finite);
-  std::printf("erosion, volume limit 2: %lld eroded (%d past the limit, %d below, %d wrong)\n",
-              static_cast<long long>(sim.solid->eroded_particles()), over, under, wrong);
+  std::printf(
+      "erosion, volume limit 2: %lld eroded (%d past the limit, %d below, %d wrong); %zu on the inner "
+      "surface coast (velocity change %.1e of what the pressure would give)\n",
+      static_cast<long long>(sim.solid->eroded_particles()), over, under, wrong, inner_eroded.size(), worst);
 
   // The viscoplastic limits.
   auto eroded_after_stretch = [&](const std::string& key, const std::string& value) {

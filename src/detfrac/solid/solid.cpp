@@ -383,7 +383,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < m; ++k) {
       const auto i = static_cast<std::size_t>(inner_[k]);
-      const double p = load_.pressure_Pa(x[i].z(), t);
+      const double p = detached(i) ? 0.0 : load_.pressure_Pa(x[i].z(), t);
       if (p == 0.0) {
         f_ext[i].setZero();
         continue;
@@ -407,6 +407,7 @@ void Solid::attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZo
   fracture_threshold_Pa_ = threshold_Pa;
   critical_plastic_strain_ = critical_plastic_strain;
   screen_.assign(x_.size(), 0);
+  detached_.assign(x_.size(), 0);
   measure_.assign(x_.size(), -std::numeric_limits<double>::infinity());
   over_since_s_.assign(x_.size(), std::numeric_limits<double>::infinity());
   // The plastic-strain criterion needs no stress screen: ε̄ is read directly.
@@ -577,6 +578,7 @@ void Solid::handle_fracture(PhaseTimers& timers) {
     for (std::size_t i = 0; i < n; ++i) {
       if (screen_[i] == 2) {
         breaker_->cut_loose(i, t_);
+        detached_[i] = 1;
         screen_[i] = 0;
         continue;
       }
@@ -861,6 +863,7 @@ void Solid::state_arrays(Self& self, F&& f) {
     f("solid.rc", self.rc_);
     f("solid.row_stiffening", self.row_stiffening_);
     if (!self.eroded_.empty()) f("solid.eroded", self.eroded_);
+    f("solid.detached", self.detached_);
   }
 }
 
@@ -910,11 +913,17 @@ void Solid::restore_state(const StateArchive& a) {
   mass_scaled_ = ct[1];
   coh_nonzero_ = ct[2] != 0;
   // Arrays that are empty until fracture starts (the continuity corrections) may be empty in the file.
+  bool detached_missing = false;
   state_arrays(*this, [&](const char* name, auto& v) {
     const bool lazy = std::string_view(name) == "solid.corrected" || std::string_view(name) == "solid.Fc" ||
                       std::string_view(name) == "solid.rc";
     // A checkpoint written before erosion existed has no eroded particles.
     if (std::string_view(name) == "solid.eroded" && !a.has(name)) return;
+    // One written before detached fragments lost their load: every particle with no link left was cut loose.
+    if (std::string_view(name) == "solid.detached" && !a.has(name)) {
+      detached_missing = true;
+      return;
+    }
     a.get_array(name, v, lazy ? StateArchive::kAnyRows : n);
   });
   eroded_count_ = std::count(eroded_.begin(), eroded_.end(), std::uint8_t{1});
@@ -937,6 +946,8 @@ void Solid::restore_state(const StateArchive& a) {
     refresh_hot_tables();
     if (!mass0_.empty())
       for (std::size_t i = 0; i < n; ++i) row_sums(i);
+    if (detached_missing)
+      for (std::size_t i = 0; i < n; ++i) detached_[i] = breaker_->damage(i) >= 1.0 ? 1 : 0;
   }
   for (std::size_t i = 0; i < n; ++i) M_[i] << -cR_[i], P_[i];
   forces_current_ = true;

@@ -90,7 +90,9 @@ class Solid {
   // Particles eroded so far (fracture.erosion): failed material, stress-free and cut loose.
   std::int64_t eroded_particles() const { return eroded_count_; }
   bool eroded(std::size_t i) const { return !eroded_.empty() && eroded_[i] != 0; }
+  bool detached(std::size_t i) const { return !detached_.empty() && detached_[i] != 0; }
   double mass_ratio(std::size_t i) const { return mass0_.empty() ? 1.0 : mass_[i] / mass0_[i]; }  // m / m0
+  double particle_mass_kg(std::size_t i) const { return mass_[i]; }  // with any mass added by mass scaling
   // Material state at each particle: temperature (T0 for the elastic law), equivalent plastic strain and
   // effective (von Mises) Cauchy stress.
   double temperature_K(std::size_t i) const {
@@ -241,6 +243,11 @@ class Solid {
   double rayleigh_m_s_ = 0, dilatational_m_s_ = 0, spacing_m_ = 0;
   std::vector<std::uint8_t> screen_;  // per particle: the criterion may hold (2: cut loose in the next step)
   std::vector<std::uint8_t> eroded_;  // per particle (fracture.erosion; empty without it)
+  // Per particle: a fragment cut loose (eroded, or a row left without support). It carries no gas pressure,
+  // as an eroded element's faces leave an FE pressure surface: it has left the wall, and the rigid-tube
+  // pressure would otherwise drive it without bound (a detached inner particle carries a whole column's
+  // share of the load on a third of its mass).
+  std::vector<std::uint8_t> detached_;
   std::int64_t eroded_count_ = 0;
   double eroded_J_ = 0;  // stored energy of the particles eroded in the last compute_forces (hyperelastic)
   // Columns through the wall (fracture.stress = through_thickness): the particles of one lattice site
