@@ -4,6 +4,7 @@
 # is a small notched tube of thermo-viscoplastic Al under a static pressure that cracks it from 57 µs, with
 # cohesive ties and mass scaling, so the checkpoint carries every kind of state (material, links, rebuilt
 # shape functions, ties, added mass). Checked:
+#  * venting on (load.venting, vent times rebuilt on restart from the separated links);
 #  * a run to 59 µs (after the first breaks), continued with --restart to 70 µs: history.csv (every step's
 #    energies and broken links) and crack_map.csv equal those of one run to 70 µs;
 #  * SIGTERM during a run: exit 1, summary.json says "stopped", the checkpoint is written, and --restart
@@ -20,7 +21,8 @@ fail=0
 case_toml="$src/cases/chao_2in.toml"
 S=(--threads 1 --set 'tube.length="60 mm"' --set 'notch.z_center="30 mm"' --set 'notch.length="25.4 mm"'
    --set 'particles.spacing="2 mm"' --set 'load.source="static"' --set 'load.pressure="5 MPa"'
-   --set 'load.ramp="50 us"' --set fracture.threshold_factor=1 --set 'probe=[]' --set 'output.interval="10 us"')
+   --set 'load.ramp="50 us"' --set fracture.threshold_factor=1 --set 'probe=[]' --set 'output.interval="10 us"'
+   --set 'load.venting="exponential"' --set 'load.venting_time="20 us"' --set 'load.venting_distance="10 mm"')
 run() { "$bin" run "$case_toml" "${S[@]}" "$@" >log.txt 2>&1; }
 check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; cat log.txt; fail=1; fi; }
 

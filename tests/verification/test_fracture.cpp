@@ -692,6 +692,51 @@ TEST(Fracture, ErosionMakesFailedMaterialStressFreeAndCutsItLoose) {
   EXPECT_EQ(eroded_after_stretch("fracture.erosion_temperature", "\"301 K\"").first, 0);
 }
 
+// Venting (load.venting = "exponential", methods.md §5 (ii)): on the inner surface within the venting
+// distance d of a separated crack link the pressure falls as exp(−(t − t_v)/τ_v) from the time t_v that link
+// separated; farther away it is the rigid-tube load. A ring crack is placed by hand at t = 0 under 5 MPa, and
+// after ~3 τ_v each inner particle's load must be the Nanson traction −p φ J F⁻ᵀN A with φ from an
+// independent brute-force distance check over every separated link (exact up to rounding), on both sides of
+// d.
+TEST(Fracture, VentingLowersThePressureNearOpenedCracks) {
+  std::vector<std::string> sets = kStretchedTube;
+  for (const char* kv : {"load.source=\"static\"", "load.pressure=\"5 MPa\"", "load.venting=\"exponential\"",
+                         "load.venting_time=\"2 us\"", "load.venting_distance=\"6 mm\""})
+    sets.emplace_back(kv);
+  Sim sim(sets);
+  const auto& X = sim.setup.tube.position_m;
+  const auto& tube = sim.setup.tube;
+  const std::size_t K = mid_wall_particle(X);
+  ASSERT_GT(sim.breaker->crack(K, Eigen::Vector3d(0, 0, 1), 0.0), 10);
+  const double p = 5e6, tau = 2e-6, d = 6e-3;
+  while (sim.solid->time_s() < 3 * tau) sim.solid->step(sim.timers);
+  const double t = sim.solid->time_s();
+  int near = 0, far = 0;
+  double worst = 0;  // largest |f − f_expected| / (p A)
+  for (std::size_t k = 0; k < tube.inner.size(); ++k) {
+    const auto i = static_cast<std::size_t>(tube.inner[k]);
+    double t_v = std::numeric_limits<double>::infinity();
+    for (const auto& l : sim.breaker->broken())
+      if (std::isfinite(l.separated_s) && (X[i] - l.midpoint_m).norm() <= d)
+        t_v = std::min(t_v, l.separated_s);
+    const double phi = t > t_v ? std::exp(-(t - t_v) / tau) : 1.0;
+    (phi < 1 ? near : far) += 1;
+    const Eigen::Matrix3d& F = sim.solid->deformation_gradient()[i];
+    const Eigen::Vector3d f_expected =
+        -p * phi * F.determinant() * (F.inverse().transpose() * tube.inner_normal[k]) * tube.inner_area_m2[k];
+    worst =
+        std::max(worst, (sim.solid->external_force()[i] - f_expected).norm() / (p * tube.inner_area_m2[k]));
+    EXPECT_DOUBLE_EQ(sim.solid->vent_factor(k, t), phi) << "inner particle " << i;
+  }
+  EXPECT_GT(near, 10) << "premise: particles within the venting distance";
+  EXPECT_GT(far, 100) << "premise: particles beyond it";
+  EXPECT_LT(worst, 1e-12) << "the load differs from the vented Nanson traction";
+  std::printf(
+      "venting: at t = %.2f tau_v, %d inner particles vented (factor %.3f), %d at the full load; "
+      "largest load error %.1e of p A\n",
+      t / tau, near, std::exp(-t / tau), far, worst);
+}
+
 TEST(Fracture, LigamentCountsTheParticlesStillHoldingTheEndsTogether) {
   // Menger's theorem made exact on the lattice: cut loose every particle of two neighbouring rings except k
   // of them, far apart round the tube. No link reaches over two rings (support 2.5 spacings < 3), so every

@@ -13,6 +13,9 @@ enum class MaterialModel { elastic, thermo_viscoplastic };
 enum class TemperatureDependence { none, seed };
 enum class PathMode { uniaxial_stress, uniaxial_strain, simple_shear };
 enum class LoadSource { none, static_pressure, step, cj_tz, gas, table };
+// Pressure relief through opened cracks (methods.md §5 (ii)): none (the rigid-tube load everywhere, as the
+// seed), or an exponential fall of the load near every separated crack link.
+enum class Venting { none, exponential };
 enum class FractureCriterion { max_principal, plastic_strain };
 // Where the maximum-principal criterion reads the stress: at the particle, or averaged through the wall.
 enum class FractureStress { particle, through_thickness };
@@ -82,6 +85,8 @@ struct Case {
     double pressure_Pa, ramp_s, speed_m_s, front_z0_m;
     double cj_speed_m_s, cj_pressure_Pa, gamma, initial_pressure_Pa, ignition_distance_m;
     std::string file;
+    Venting venting;
+    double venting_time_s, venting_distance_m;
   } load{};
 
   struct {

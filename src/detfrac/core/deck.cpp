@@ -296,6 +296,21 @@ std::vector<KeySpec> build_schema() {
       "load.file", "",
       "`table`: CSV with header `z_m,t0,t1,...` (s) and one row per station `z, p(t0), p(t1), ...` (Pa).",
       [](Case& c, const std::string& v) { c.load.file = v; }));
+  s.push_back(enumeration(
+      "load.venting", {"none", "exponential"}, "none",
+      "Pressure relief through opened cracks (methods.md 5 (ii)): none (the load everywhere, as the paper); "
+      "exponential (on the inner surface within `load.venting_distance` of a separated crack link the "
+      "pressure falls as exp(-(t - t_v)/`load.venting_time`), t_v the time the first such link separated). "
+      "Needs fracture.",
+      [](Case& c, int v) { c.load.venting = static_cast<Venting>(v); }));
+  s.push_back(quantity("load.venting_time", time(), "\"0.2 ms\"", positive(),
+                       "`venting = exponential`: the decay time tau_v of the pressure near an opened crack "
+                       "(methods.md 5 (ii): about V_local / (C_d A_crack c), 0.1-0.5 ms for the Chao tube).",
+                       [](Case& c, double v) { c.load.venting_time_s = v; }));
+  s.push_back(quantity("load.venting_distance", length(), "\"20 mm\"", positive(),
+                       "`venting = exponential`: how far from a separated crack link (reference "
+                       "configuration) the pressure vents (methods.md 5 (ii): about one crack length).",
+                       [](Case& c, double v) { c.load.venting_distance_m = v; }));
   // [initial]
   s.push_back(quantity("initial.radial_velocity", speed(), "\"0 m/s\"", any(),
                        "Uniform outward radial velocity given to every particle at t = 0.",

@@ -78,7 +78,11 @@ void LinkBreaker::break_entry(std::size_t a, std::int64_t k, double time_s) {
   const double separated = delayed_separation_ ? std::numeric_limits<double>::infinity() : time_s;
   broken_.push_back(
       {static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), time_s, 0.5 * (X_[a] + X_[b]), separated});
-  if (!delayed_separation_) ++separated_;
+  if (!delayed_separation_) {
+    ++separated_;
+    const auto last = static_cast<std::int64_t>(broken_.size());
+    log_separation(last - 1, last);
+  }
   for (auto p : {a, b})
     if (!dirty_[p]) {
       dirty_[p] = 1;
@@ -139,6 +143,15 @@ void LinkBreaker::separate(std::int64_t begin, std::int64_t end, double time_s) 
     l.separated_s = time_s;
     ++separated_;
   }
+  log_separation(begin, end);
+}
+
+void LinkBreaker::log_separation(std::int64_t begin, std::int64_t end) {
+  if (begin >= end) return;
+  if (!separations_.empty() && separations_.back().second == begin)
+    separations_.back().second = end;
+  else
+    separations_.emplace_back(begin, end);
 }
 
 int LinkBreaker::cut_loose(std::size_t k, double time_s) {

@@ -22,6 +22,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "detfrac/core/case.hpp"
@@ -89,6 +90,14 @@ class LinkBreaker {
   void set_delayed_separation(bool on) { delayed_separation_ = on; }
   void separate(std::int64_t begin, std::int64_t end, double time_s);
   std::int64_t separated_links() const { return separated_; }
+  // The ranges [begin, end) of broken() in which links separated since the last call (with or without a
+  // cohesive law); the venting of the wall load (solid::Solid) follows them. Not checkpointed: a restored
+  // breaker starts with none, and its reader rebuilds from broken() itself.
+  std::vector<std::pair<std::int64_t, std::int64_t>> take_separations() {
+    std::vector<std::pair<std::int64_t, std::int64_t>> out;
+    out.swap(separations_);
+    return out;
+  }
 
   const std::vector<std::uint8_t>& alive() const { return alive_; }  // per CSR entry
   double damage(std::size_t i) const;
@@ -147,6 +156,8 @@ class LinkBreaker {
   std::vector<Eigen::Vector3d> normal_;
   bool delayed_separation_ = false;
   std::int64_t separated_ = 0;
+  std::vector<std::pair<std::int64_t, std::int64_t>> separations_;
+  void log_separation(std::int64_t begin, std::int64_t end);
   double row_gradient(std::size_t i) const;
 
   void break_entry(std::size_t a, std::int64_t k, double time_s);

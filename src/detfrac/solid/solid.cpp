@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <string_view>
@@ -380,10 +381,15 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
     std::optional<PhaseTimers::Scope> s;
     if (timers) s.emplace(*timers, "load");
     const std::size_t m = inner_.size();
+    if (breaker_) {  // taken always, so the breaker's log stays short without venting too
+      const auto separations = breaker_->take_separations();
+      if (!vent_time_s_.empty())
+        for (const auto& [begin, end] : separations) vent_from(begin, end);
+    }
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < m; ++k) {
       const auto i = static_cast<std::size_t>(inner_[k]);
-      const double p = detached(i) ? 0.0 : load_.pressure_Pa(x[i].z(), t);
+      const double p = detached(i) ? 0.0 : load_.pressure_Pa(x[i].z(), t) * vent_factor(k, t);
       if (p == 0.0) {
         f_ext[i].setZero();
         continue;
@@ -392,6 +398,31 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
       const double J = F.determinant();
       // Nanson: n da = J F^-T N dA; traction −p n.
       f_ext[i] = -p * J * (F.inverse().transpose() * inner_normal_[k]) * inner_area_[k];
+    }
+  }
+}
+
+double Solid::vent_factor(std::size_t inner_k, double t_s) const {
+  if (vent_time_s_.empty() || !(t_s > vent_time_s_[inner_k])) return 1.0;
+  return std::exp(-(t_s - vent_time_s_[inner_k]) / case_.load.venting_time_s);
+}
+
+void Solid::vent_from(std::int64_t begin, std::int64_t end) {
+  const double d = case_.load.venting_distance_m;
+  const auto& links = breaker_->broken();
+  auto z_of = [&](std::int32_t k) {
+    return X_[static_cast<std::size_t>(inner_[static_cast<std::size_t>(k)])].z();
+  };
+  for (auto l = begin; l < end; ++l) {
+    const auto& link = links[static_cast<std::size_t>(l)];
+    if (!std::isfinite(link.separated_s)) continue;
+    const Eigen::Vector3d& M = link.midpoint_m;
+    auto it = std::lower_bound(inner_by_z_.begin(), inner_by_z_.end(), M.z() - d,
+                               [&](std::int32_t k, double z) { return z_of(k) < z; });
+    for (; it != inner_by_z_.end() && z_of(*it) <= M.z() + d; ++it) {
+      const auto k = static_cast<std::size_t>(*it);
+      if ((X_[static_cast<std::size_t>(inner_[k])] - M).norm() <= d)
+        vent_time_s_[k] = std::min(vent_time_s_[k], link.separated_s);
     }
   }
 }
@@ -408,6 +439,16 @@ void Solid::attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZo
   critical_plastic_strain_ = critical_plastic_strain;
   screen_.assign(x_.size(), 0);
   detached_.assign(x_.size(), 0);
+  vent_time_s_.clear();
+  if (breaker && case_.load.venting == Venting::exponential) {
+    vent_time_s_.assign(inner_.size(), std::numeric_limits<double>::infinity());
+    inner_by_z_.resize(inner_.size());
+    std::iota(inner_by_z_.begin(), inner_by_z_.end(), 0);
+    std::stable_sort(inner_by_z_.begin(), inner_by_z_.end(), [&](std::int32_t a, std::int32_t b) {
+      return X_[static_cast<std::size_t>(inner_[static_cast<std::size_t>(a)])].z() <
+             X_[static_cast<std::size_t>(inner_[static_cast<std::size_t>(b)])].z();
+    });
+  }
   measure_.assign(x_.size(), -std::numeric_limits<double>::infinity());
   over_since_s_.assign(x_.size(), std::numeric_limits<double>::infinity());
   // The plastic-strain criterion needs no stress screen: ε̄ is read directly.
@@ -948,6 +989,13 @@ void Solid::restore_state(const StateArchive& a) {
       for (std::size_t i = 0; i < n; ++i) row_sums(i);
     if (detached_missing)
       for (std::size_t i = 0; i < n; ++i) detached_[i] = breaker_->damage(i) >= 1.0 ? 1 : 0;
+    // The vent times are a function of the separated links: rebuilt from all of them (the minimum over the
+    // same set, so the run continues bit for bit).
+    if (!vent_time_s_.empty()) {
+      std::fill(vent_time_s_.begin(), vent_time_s_.end(), std::numeric_limits<double>::infinity());
+      breaker_->take_separations();
+      vent_from(0, breaker_->broken_links());
+    }
   }
   for (std::size_t i = 0; i < n; ++i) M_[i] << -cR_[i], P_[i];
   forces_current_ = true;

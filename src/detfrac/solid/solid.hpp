@@ -78,6 +78,10 @@ class Solid {
   const std::vector<Eigen::Vector3d>& reference() const { return X_; }
   const std::vector<Eigen::Vector3d>& velocity() const { return v_half_; }  // at t − dt/2
   const std::vector<Eigen::Matrix3d>& deformation_gradient() const { return F_; }
+  const std::vector<Eigen::Vector3d>& external_force() const { return f_ext_; }  // the gas load, N
+  // load.venting: the factor on the rigid-tube pressure at inner-surface particle `inner_k` (index into the
+  // tube's inner list) at time t; 1 without venting.
+  double vent_factor(std::size_t inner_k, double t_s) const;
   // Cauchy stress σ = P Fᵀ / J at each particle.
   Eigen::Matrix3d cauchy_stress(std::size_t i) const;
   // The Cauchy stress the fracture criterion reads at i (fracture.stress): its own, or the volume average
@@ -248,6 +252,13 @@ class Solid {
   // pressure would otherwise drive it without bound (a detached inner particle carries a whole column's
   // share of the load on a third of its mass).
   std::vector<std::uint8_t> detached_;
+  // Venting (load.venting = exponential, methods.md §5 (ii)): per inner-surface particle (index into inner_),
+  // the time the first separated crack link within load.venting_distance of it separated (+∞ while none
+  // has); the load there falls as exp(−(t − t_v)/τ_v). inner_by_z_ orders inner_ by reference z, so a link
+  // visits only the particles within the distance along the axis.
+  std::vector<double> vent_time_s_;
+  std::vector<std::int32_t> inner_by_z_;
+  void vent_from(std::int64_t begin, std::int64_t end);  // broken() links [begin, end), separated ones
   std::int64_t eroded_count_ = 0;
   double eroded_J_ = 0;  // stored energy of the particles eroded in the last compute_forces (hyperelastic)
   // Columns through the wall (fracture.stress = through_thickness): the particles of one lattice site
