@@ -22,7 +22,9 @@ the 0.59 ms of the 280k run). What is physics and what is baseline:
     (3.16 mm) each way. With the code of session 8 (dropped cohesive ties) the runs gave
     31.5 / 31.5 / 26.8 / 28.4 / 36.3 / 34.7 / 36.3 mm upstream (mean 32.2, sd 3.7) and
     28.4 / 18.9 / 22.0 / 31.5 / 47.3 / 31.5 / 64.7 mm downstream (mean 34.9, sd 16.0); the shipped deck
-    (safety 0.8, the first of each list) gives 31.5 / 28.4. A 0.01 % change of the step is far below any
+    (safety 0.8, the first of each list) gives 31.5 / 28.4. The code of session 9 (fragments carry no gas
+    pressure) moves the runs within this band: the shipped deck gives 41.0 / 34.7 mm, and safety 0.7999,
+    0.8001 and 0.8002 give 34.7 / 20.5, 22.0 / 34.7 and 22.0 / 34.7 mm, so the band was kept. A 0.01 % change of the step is far below any
     physical or discretisation effect, so the spread is how far rounding-level detail moves a crack of this
     model at 34.6k particles, and a tighter band would test rounding. Why the values are right: the thread
     count does not enter (2 threads reproduce the 1-thread run to the last digit); the tips leave the notch
