@@ -435,6 +435,10 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   const std::size_t n = s.tube.size();
   spdlog::info("{}: {} particles, {} links; {} particles on the linear basis", c.meta.name, n,
                s.neighbours.links(), s.shapes.linear_fallbacks);
+  if (c.load.venting != Venting::none && !c.fracture.enabled)
+    spdlog::warn(
+        "load.venting = \"exponential\" does nothing with fracture.enabled = false: the wall vents "
+        "only through separated crack links");
   const auto load = load::make_wall_pressure(c, gas_run ? &gas_run->table : nullptr);
   solid::Solid sol(c, s.tube, s.neighbours, s.shapes, *load);
   const FractureModel fracture = attach_fracture(c, s, sol);
