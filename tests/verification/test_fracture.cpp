@@ -20,6 +20,10 @@
 //  * erosion makes a particle past a failure limit stress-free and cuts it loose, and no other;
 //  * an intact tube pulled at one end severs in one circumferential crack where the reflected wave first
 //    passes the threshold, and nowhere else;
+//  * the work of the nodal forces equals the work of the particles' stresses on their own deformation
+//    (Σ_J f_J · du_J = Σ_I V_I P_I : dF_I, an identity of the discretisation) on a notched
+//    thermo-viscoplastic tube, to round-off before cracking and, with fracture.corrected_forces =
+//    "conjugate", after it; the kinematic gather of the rebuilt rows breaks it;
 //  * the ligament (the fewest particles whose removal severs two sets, Menger) is exactly the number of
 //    particles left bridging a cut, and 0 exactly when severed.
 #include <gtest/gtest.h>
@@ -735,6 +739,66 @@ TEST(Fracture, VentingLowersThePressureNearOpenedCracks) {
       "venting: at t = %.2f tau_v, %d inner particles vented (factor %.3f), %d at the full load; "
       "largest load error %.1e of p A\n",
       t / tau, near, std::exp(-t / tau), far, worst);
+}
+
+// The work identity Σ_J f_J · du_J = Σ_I V_I P_I : dF_I (f_J = Σ_I V_I P_I ∇N_J(X_I), F_I = I + Σ_J u_J ⊗
+// ∇N_J(X_I)) holds for any P, so in every step the forces' work (internal_work_J) must equal the stress work
+// (stress_work_J), to the round-off of the tables' float weights (relative 6e-8 each). A rebuilt row
+// continues F as F_kin Fc; gathering P there does P : dF_kin against the material's P : dF, and only P Fcᵀ
+// keeps the identity. The steps that rebuild rows are left out of the sum: their second half-step reads the
+// new rows' forces on the old rows' increment, an error of one step's work of the rebuilt rows per event.
+TEST(Fracture, ConjugateGatherKeepsTheForcesWorkEqualToTheStressWork) {
+  struct Work {
+    double iw = 0, sw = 0;                    // at the end
+    double clean_abs = 0;                     // Σ |ΔW_int − ΔW_stress| over steps that rebuild nothing
+    double clean_scale = 0;                   // Σ |ΔW_int| over the same steps
+    double events_abs = 0;                    // the same over the steps that break links
+    std::int64_t links = 0, clean_after = 0;  // links at the end; clean steps after the first break
+  };
+  auto run = [](const std::string& gather) {
+    Sim sim({"tube.length=\"60 mm\"", "tube.ends=\"clamped\"", "notch.z_center=\"30 mm\"",
+             "notch.length=\"25.4 mm\"", "notch.depth=\"0.6 mm\"", "notch.width=\"0.3 mm\"",
+             "particles.spacing=\"2 mm\"", "material.model=\"thermo_viscoplastic\"", "load.source=\"static\"",
+             "load.pressure=\"5 MPa\"", "load.ramp=\"50 us\"", "fracture.enabled=true",
+             "fracture.stress=\"through_thickness\"", "fracture.threshold_factor=1",
+             "fracture.energy=\"12 kJ/m^2\"", "fracture.corrected_forces=\"" + gather + "\"",
+             "time.end=\"150 us\""});
+    Work w;
+    std::int64_t links_prev = 0;
+    sim.run([&](double, const std::vector<double>&) {
+      const auto& e = sim.solid->energies();
+      const double d = std::abs((e.internal_work_J - w.iw) - (e.stress_work_J - w.sw));
+      const std::int64_t links = sim.breaker->broken_links();
+      if (links == links_prev) {
+        w.clean_abs += d;
+        w.clean_scale += std::abs(e.internal_work_J - w.iw);
+        if (links > 0) ++w.clean_after;
+      } else {
+        w.events_abs += d;
+      }
+      links_prev = links;
+      w.iw = e.internal_work_J;
+      w.sw = e.stress_work_J;
+    });
+    w.links = links_prev;
+    return w;
+  };
+  const Work kin = run("kinematic"), conj = run("conjugate");
+  for (const Work* w : {&kin, &conj}) {
+    EXPECT_GT(w->iw, 1.0) << "premise: the wall is loaded";
+    EXPECT_GT(w->links, 1000) << "premise: the tube cracks";
+    EXPECT_GT(w->clean_after, 1000) << "premise: steps after cracking that rebuild nothing";
+  }
+  EXPECT_LT(conj.clean_abs, 1e-6 * conj.clean_scale) << "conjugate gather: the identity in every clean step";
+  EXPECT_GT(kin.clean_abs, 1e-4 * kin.clean_scale) << "the stress work must see the kinematic gather";
+  std::printf(
+      "work identity over the steps that rebuild nothing (sum |dW_int - dW_stress| / sum |dW_int|): "
+      "conjugate "
+      "%.1e, kinematic %.1e; at 150 us W_int %.4f / %.4f J, W_stress %.4f / %.4f J (the rebuild steps: %.1e "
+      "/ "
+      "%.1e J); %lld / %lld links\n",
+      conj.clean_abs / conj.clean_scale, kin.clean_abs / kin.clean_scale, conj.iw, kin.iw, conj.sw, kin.sw,
+      conj.events_abs, kin.events_abs, static_cast<long long>(conj.links), static_cast<long long>(kin.links));
 }
 
 TEST(Fracture, LigamentCountsTheParticlesStillHoldingTheEndsTogether) {

@@ -19,6 +19,9 @@ enum class Venting { none, exponential };
 enum class FractureCriterion { max_principal, plastic_strain };
 // Where the maximum-principal criterion reads the stress: at the particle, or averaged through the wall.
 enum class FractureStress { particle, through_thickness };
+// The stress a rebuilt (continuity-corrected) row gathers into nodal forces, F = F_kin Fc: P itself
+// (kinematic; the forces then do P : dF_kin, not the material's P : dF) or P Fcᵀ, work-conjugate to F_kin.
+enum class CorrectedForces { kinematic, conjugate };
 enum class GasSolver { particles, finite_volume };
 enum class Reaction { cv_burn, arrhenius };
 enum class ProbeQuantity {
@@ -109,6 +112,7 @@ struct Case {
     double threshold_factor;
     double critical_plastic_strain;
     double energy_J_m2;  // G_c of the cohesive law; 0: links break at once (the paper)
+    CorrectedForces corrected_forces;
     // Erosion: a particle whose material has certainly failed carries no stress and is cut loose (Solid).
     bool erosion;
     double erosion_plastic_strain, erosion_volume_ratio, erosion_temperature_K;

@@ -59,6 +59,7 @@ class StateArchive {
   }
 
   bool has(const std::string& name) const { return entries_.count(name) != 0; }
+  std::size_t columns(const std::string& name) const { return entry(name).cols; }
   // Throws std::runtime_error naming the entry when it is missing, of another type, or (with rows given)
   // of another shape.
   template <class T>

@@ -498,9 +498,9 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   if (gas_run && !restart) gas::write_gas_outputs(*gas_run, opt.out_dir);
 
   io::PvdSeries pvd(opt.out_dir / "particles.pvd");
-  io::CsvTable history({"time_s", "kinetic_J", "strain_energy_J", "internal_work_J", "external_work_J",
-                        "damping_work_J", "fracture_J", "cohesive_J", "mass_scaling_J", "broken_links",
-                        "added_mass_kg", "energy_error"});
+  io::CsvTable history({"time_s", "kinetic_J", "strain_energy_J", "internal_work_J", "stress_work_J",
+                        "external_work_J", "damping_work_J", "fracture_J", "cohesive_J", "mass_scaling_J",
+                        "broken_links", "added_mass_kg", "energy_error"});
   std::vector<std::string> cols{"time_s"};
   for (const auto& name : probes.names()) cols.push_back(name);
   io::CsvTable probe_table(cols);
@@ -509,7 +509,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   std::vector<double> peak(probes.size(), -std::numeric_limits<double>::infinity());
   std::vector<double> peak_time(probes.size(), 0.0);
   double imbalance_max_J = 0;                   // energy_error_max = this / the largest energy of the run
-  std::vector<double> hist_row(12), row, vals;  // reused every step
+  std::vector<double> hist_row(13), row, vals;  // reused every step
   auto record = [&]() {
     auto t = timers.scope("output");
     const auto& e = sol.energies();
@@ -517,9 +517,19 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     const double err = e.scale_J > 0 ? e.balance_error() : 0.0;
     imbalance_max_J = std::max(imbalance_max_J, std::abs(e.imbalance_J()));
     const double broken = fracture.breaker ? static_cast<double>(fracture.breaker->separated_links()) : 0.0;
-    hist_row = {sol.time_s(),      e.kinetic_J,      e.strain_energy_J,   e.internal_work_J,
-                e.external_work_J, e.damping_work_J, e.fracture_J,        e.cohesive_J,
-                e.mass_scaling_J,  broken,           sol.added_mass_kg(), err};
+    hist_row = {sol.time_s(),
+                e.kinetic_J,
+                e.strain_energy_J,
+                e.internal_work_J,
+                e.stress_work_J,
+                e.external_work_J,
+                e.damping_work_J,
+                e.fracture_J,
+                e.cohesive_J,
+                e.mass_scaling_J,
+                broken,
+                sol.added_mass_kg(),
+                err};
     history.add_row(hist_row);
     probes.values(sol, *load, vals);
     row.assign(1, sol.time_s());
@@ -541,7 +551,22 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   double wall_before_s = 0;  // of the runs this one continues
   if (restart) {
     const auto& a = *restart;
-    history.set_data(a.get<double>("run.history", history.columns().size()));
+    const std::size_t hc = history.columns().size();
+    if (a.has("run.history") && a.columns("run.history") == hc - 1) {
+      // Written before history.csv had stress_work_J (column 4): it starts from the internal work.
+      const auto& old = a.get<double>("run.history", hc - 1);
+      std::vector<double> wide;
+      wide.reserve(old.size() / (hc - 1) * hc);
+      for (std::size_t r = 0; r < old.size() / (hc - 1); ++r) {
+        const double* row_old = old.data() + r * (hc - 1);
+        wide.insert(wide.end(), row_old, row_old + 4);
+        wide.push_back(row_old[3]);
+        wide.insert(wide.end(), row_old + 4, row_old + hc - 1);
+      }
+      history.set_data(wide);
+    } else {
+      history.set_data(a.get<double>("run.history", hc));
+    }
     probe_table.set_data(a.get<double>("run.probes", probe_table.columns().size()));
     peak = a.get<double>("run.peak", 1, probes.size());
     peak_time = a.get<double>("run.peak_time", 1, probes.size());

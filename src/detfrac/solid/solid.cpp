@@ -253,7 +253,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
   const auto& off = nbrs_.offset;
   const auto& idx = nbrs_.index;
   std::int64_t bad = -1, eroded_now = 0;
-  double energy = 0, eroded_J = 0;
+  double energy = 0, eroded_J = 0, stress_work = 0;
   {
     std::optional<PhaseTimers::Scope> s;
     if (timers) s.emplace(*timers, "kinematics+material");
@@ -261,15 +261,17 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
     {
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) u_[i] << x[i] - X_[i], 0.0;
-#pragma omp for schedule(static) reduction(+ : energy, eroded_now, eroded_J)
+#pragma omp for schedule(static) reduction(+ : energy, eroded_now, eroded_J, stress_work)
       for (std::size_t i = 0; i < n; ++i) {
         Eigen::Matrix3d F;
         Eigen::Vector3d r;
         row_kinematics(i, F, r);
-        if (!corrected_.empty() && corrected_[i]) {
+        const bool corrected = !corrected_.empty() && corrected_[i];
+        if (corrected) {
           F = F * Fc_[i];
           r += rc_[i];
         }
+        const Eigen::Matrix3d F_old = F_[i];
         F_[i] = F;
         Eigen::Matrix3d P;
         bool ok = true;
@@ -315,9 +317,16 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
           bad = static_cast<std::int64_t>(i);
           P.setZero();
         }
+        const Eigen::Vector3d cR = stab_c_ * r;
+        if (mode == Mode::advance) {
+          // Trapezoidal Σ V P : dF over the step, with the stabilisation energy's change (½ c |r|²: its
+          // force is linear in r, so the trapezoid is exact).
+          const double stab = stab_c_ > 0 ? (cR.squaredNorm() - cR_[i].squaredNorm()) / (2 * stab_c_) : 0.0;
+          stress_work += volume_[i] * (0.5 * (P_[i] + P).cwiseProduct(F - F_old).sum() + stab);
+        }
         P_[i] = P;
-        cR_[i] = stab_c_ * r;
-        M_[i] << -cR_[i], P;
+        cR_[i] = cR;
+        M_[i] << -cR, (conjugate_corrected_ && corrected ? Eigen::Matrix3d(P * Fc_[i].transpose()) : P);
         if (screen_Pa_ >= 0 && screen_[i] != 2) {
           // Gershgorin on the Kirchhoff stress τ = P Fᵀ = J σ (symmetric: six dot products): τ1 ≤
           // max_r (τ_rr + Σ_c≠r |τ_rc|), compared with J σ_threshold; ~35 flops instead of an eigen-solve.
@@ -337,6 +346,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
     }
   }
   strain_energy_ = energy;
+  stress_work_step_J_ = stress_work;
   eroded_count_ += eroded_now;
   eroded_J_ = eroded_J;
   if (bad >= 0) {
@@ -374,7 +384,12 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
       }
       const Eigen::Vector3d sum((a0[0] + a0[1]) + (a0[2] + a0[3]), (a1[0] + a1[1]) + (a1[2] + a1[3]),
                                 (a2[0] + a2[1]) + (a2[2] + a2[3]));
-      f_int[j] = P_[j] * b_[j] + volume_[j] * cR_[j] + sum;
+      if (conjugate_corrected_) {
+        const Eigen::Matrix3d Pg = M_[j].rightCols<3>();  // the gathered stress (P Fcᵀ on a corrected row)
+        f_int[j] = Pg * b_[j] + volume_[j] * cR_[j] + sum;
+      } else {
+        f_int[j] = P_[j] * b_[j] + volume_[j] * cR_[j] + sum;
+      }
     }
   }
   {
@@ -437,6 +452,7 @@ void Solid::attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZo
   criterion_ = criterion;
   fracture_threshold_Pa_ = threshold_Pa;
   critical_plastic_strain_ = critical_plastic_strain;
+  conjugate_corrected_ = breaker && case_.fracture.corrected_forces == CorrectedForces::conjugate;
   screen_.assign(x_.size(), 0);
   detached_.assign(x_.size(), 0);
   vent_time_s_.clear();
@@ -913,7 +929,7 @@ void Solid::save_state(StateArchive& a) const {
   a.put("solid.energies",
         std::vector<double>{e.kinetic_J, e.strain_energy_J, e.internal_work_J, e.external_work_J,
                             e.damping_work_J, e.fracture_J, e.cohesive_J, e.mass_scaling_J, e.initial_J,
-                            e.hyperelastic ? 1.0 : 0.0, e.scale_J});
+                            e.hyperelastic ? 1.0 : 0.0, e.scale_J, e.stress_work_J});
   a.put("solid.times", std::vector<double>{t_, dt_, dt_base_, correction_max_, added_mass_kg_});
   a.put("solid.counts", std::vector<std::int64_t>{steps_, mass_scaled_, coh_nonzero_ ? 1 : 0});
   state_arrays(*this, [&](const char* name, const auto& v) { a.put_array(name, v); });
@@ -931,7 +947,12 @@ void Solid::save_state(StateArchive& a) const {
 
 void Solid::restore_state(const StateArchive& a) {
   const std::size_t n = x_.size();
-  const auto& e = a.get<double>("solid.energies", 1, 11);
+  // A checkpoint written before the stress work was booked has 11 values: the stress work starts from the
+  // internal work (their difference up to then is unknown).
+  const auto& e = a.get<double>("solid.energies");
+  if (e.size() != 11 && e.size() != 12)
+    throw std::runtime_error("checkpoint entry 'solid.energies' has " + std::to_string(e.size()) +
+                             " values, expected 11 or 12");
   energy_.kinetic_J = e[0];
   energy_.strain_energy_J = e[1];
   energy_.internal_work_J = e[2];
@@ -943,6 +964,7 @@ void Solid::restore_state(const StateArchive& a) {
   energy_.initial_J = e[8];
   energy_.hyperelastic = e[9] != 0;
   energy_.scale_J = e[10];
+  energy_.stress_work_J = e.size() == 12 ? e[11] : e[2];
   const auto& tm = a.get<double>("solid.times", 1, 5);
   t_ = tm[0];
   dt_ = tm[1];
@@ -997,7 +1019,10 @@ void Solid::restore_state(const StateArchive& a) {
       vent_from(0, breaker_->broken_links());
     }
   }
-  for (std::size_t i = 0; i < n; ++i) M_[i] << -cR_[i], P_[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool conj = conjugate_corrected_ && !corrected_.empty() && corrected_[i];
+    M_[i] << -cR_[i], (conj ? Eigen::Matrix3d(P_[i] * Fc_[i].transpose()) : P_[i]);
+  }
   forces_current_ = true;
   save_good_state();
 }
@@ -1052,6 +1077,7 @@ void Solid::step(PhaseTimers& timers) {
   t_ += dt;
   ++steps_;
   compute_forces(x_, t_, f_int_, f_ext_, &timers);
+  energy_.stress_work_J += stress_work_step_J_;
   // (An erosion in set_positions, before the first step, precedes the energy baseline and is not booked.)
   if (energy_.hyperelastic) energy_.fracture_J += eroded_J_;
   if (breaker_) handle_fracture(timers);

@@ -31,6 +31,11 @@ struct Energies {
   // At the integer time t_n: kinetic energy from v_n = v_{n−1/2} + dt/2 a_n; stored energy
   // U = Σ V ψ(F) + Π_stab; work of the internal, external, damping forces by the trapezoidal rule.
   double kinetic_J = 0, strain_energy_J = 0, internal_work_J = 0, external_work_J = 0, damping_work_J = 0;
+  // The work the particles' own stresses did on their deformation, Σ V ∫ P : dF (trapezoidal in each
+  // step, with the stabilisation energy's change): what the material stored or dissipated. With forces
+  // work-conjugate to F it equals internal_work_J (Σ_J f_J · du_J = Σ_I V_I P_I : dF_I, an identity of the
+  // discretisation); the difference is the energy the forces put in that the material never saw.
+  double stress_work_J = 0;
   // Stored energy released when links break (U before − U after the rebuild, at fixed positions): the
   // link-breaking model dissipates it, so the balance counts it like damping.
   double fracture_J = 0;
@@ -224,11 +229,15 @@ class Solid {
   std::vector<Eigen::Vector4f> frc_;  // row J: (V_I N_J(X_I), V_I ∇N_J(X_I))
   std::vector<Eigen::Vector3d> b_;
   std::vector<Eigen::Vector4d> u_;  // (x − X, 0): one padded 4-vector per particle
-  // (−c r_I | P_I) row by row, written with P_ and cR_, so that the gather reads one contiguous block per
+  // (−c r_I | P_I) row by row, written with P_ and cR_ (P_I Fc_Iᵀ on a corrected row with
+  // fracture.corrected_forces = conjugate), so that the gather reads one contiguous block per
   // link and forms row r of f as the dot product of (−c r_r, P_r − P_J,r) with frc_.
   using StressBlock = Eigen::Matrix<double, 3, 4, Eigen::RowMajor>;
   std::vector<StressBlock> M_;
-  double strain_energy_ = 0;  // of the last compute_forces
+  double strain_energy_ = 0;       // of the last compute_forces
+  double stress_work_step_J_ = 0;  // Σ V P : dF of the last advance (Energies::stress_work_J)
+  // fracture.corrected_forces = conjugate: a corrected row gathers P Fcᵀ (M_ holds it), not P.
+  bool conjugate_corrected_ = false;
   fracture::LinkBreaker* breaker_ = nullptr;
   fracture::CohesiveZones* cohesive_ = nullptr;
   std::vector<Eigen::Vector3d> f_coh_;  // tie forces (internal-force convention)
