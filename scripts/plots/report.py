@@ -141,7 +141,8 @@ def energy_picture(out):
         return None
     col = {h: j for j, h in enumerate(head)}
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
-    for name in ("kinetic_J", "strain_energy_J", "external_work_J", "damping_work_J"):
+    for name in ("kinetic_J", "strain_energy_J", "internal_work_J", "stress_work_J", "external_work_J",
+                 "damping_work_J"):
         if name in col:
             a1.plot(1e6 * d[:, 0], d[:, col[name]], label=name)
     a1.set_ylabel("energy (J)")

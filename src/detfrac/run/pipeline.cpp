@@ -720,6 +720,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     sj["eroded_particles"] = sol.eroded_particles();  // fracture.erosion
     sj["linear_fallbacks"] = s.shapes.linear_fallbacks;
     sj["energy_error_max"] = energy_error_max;
+    // The forces' work less the material's (docs/theory.md §6b, fracture.corrected_forces).
+    sj["work_identity_error_J"] = sol.energies().internal_work_J - sol.energies().stress_work_J;
     sj["load"] = load->describe();
     auto& pj = sj["probes"];
     pj = nlohmann::ordered_json::object();
