@@ -24,7 +24,11 @@ the 0.59 ms of the 280k run). What is physics and what is baseline:
     28.4 / 18.9 / 22.0 / 31.5 / 47.3 / 31.5 / 64.7 mm downstream (mean 34.9, sd 16.0); the shipped deck
     (safety 0.8, the first of each list) gives 31.5 / 28.4. The code of session 9 (fragments carry no gas
     pressure) moves the runs within this band: the shipped deck gives 41.0 / 34.7 mm, and safety 0.7999,
-    0.8001 and 0.8002 give 34.7 / 20.5, 22.0 / 34.7 and 22.0 / 34.7 mm, so the band was kept. A 0.01 % change of the step is far below any
+    0.8001 and 0.8002 give 34.7 / 20.5, 22.0 / 34.7 and 22.0 / 34.7 mm, so the band was kept. The code of
+    session 10 (corrected rows gather the work-conjugate stress P Fc^T) gives 37.9 / 39.4 mm and 77 deg on the
+    shipped deck, and 37.9 / 25.2 mm (41 deg) and 34.7 / 25.2 mm (90 deg) at safety 0.7999 and 0.8001: the
+    lengths stay in the band, but the 0.7999 member turns 41 deg, short of MIN_TURN_DEG. The bar was kept (it
+    was not lowered to pass) and the shipped deck passes it; the ensemble of this code is to be widened. A 0.01 % change of the step is far below any
     physical or discretisation effect, so the spread is how far rounding-level detail moves a crack of this
     model at 34.6k particles, and a tighter band would test rounding. Why the values are right: the thread
     count does not enter (2 threads reproduce the 1-thread run to the last digit); the tips leave the notch
@@ -50,7 +54,7 @@ ENSEMBLE = {
     "downstream_axial_length_m": (18.9e-3, 64.7e-3),
 }
 BAND_RINGS = 2
-MIN_TURN_DEG = 45.0  # downstream circumferential extent: every ensemble run reached 54 deg or more
+MIN_TURN_DEG = 45.0  # downstream arc: every session-8 ensemble run reached 54 deg or more; session 10 (conjugate) 41-90
 CJ_SPEED_M_S = 2402.1  # reference_data.md §2, 180 kPa
 NOTCH_LENGTH_M = 50.8e-3
 BREATHING_PERIOD_S = 25e-6  # 2 pi R / c_0, R = 20.2 mm, c_0 = 5040 m/s
