@@ -377,9 +377,8 @@ std::vector<KeySpec> build_schema() {
       "fracture.corrected_forces", {"kinematic", "conjugate"}, "conjugate",
       "Stress a row rebuilt by fracture gathers into the nodal forces. Its deformation gradient is kept "
       "continuous as F = F_kin Fc (docs/theory.md §6b). conjugate: P Fc^T, whose work on dF_kin is exactly "
-      "the material's P : dF. kinematic (the code before session 10): P itself, so the forces do the work P "
-      ": "
-      "dF_kin while the material stores or dissipates P : dF; the difference is an energy source "
+      "the material's P : dF. kinematic (the code before session 10): P itself, so the forces do the "
+      "work P : dF_kin while the material stores or dissipates P : dF; the difference is an energy source "
       "(`stress_work_J` against `internal_work_J` in history.csv: 348 J by 0.59 ms on the 3 in at 70k).",
       [](Case& c, int v) { c.fracture.corrected_forces = static_cast<CorrectedForces>(v); }));
   s.push_back(boolean(

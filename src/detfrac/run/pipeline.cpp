@@ -553,7 +553,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     const auto& a = *restart;
     const std::size_t hc = history.columns().size();
     if (a.has("run.history") && a.columns("run.history") == hc - 1) {
-      // Written before history.csv had stress_work_J (column 4): it starts from the internal work.
+      // Written before history.csv had stress_work_J (index 4, after internal_work_J): the stress work
+      // starts from the internal work.
       const auto& old = a.get<double>("run.history", hc - 1);
       std::vector<double> wide;
       wide.reserve(old.size() / (hc - 1) * hc);
