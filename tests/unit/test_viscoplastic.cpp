@@ -531,3 +531,27 @@ TEST(Viscoplastic, FlowStressAndParameterChecks) {
   bad.yield_stress_Pa = -1;
   EXPECT_THROW(Viscoplastic{bad}, std::invalid_argument);
 }
+
+// The power law is ε̇0 (σ̄/g)^m down to the rate 1e-30 1/s and exactly zero below it (viscoplastic.cpp,
+// kNegligibleRate_per_s): for Al 6061-T6 (m = 100, ε̇0 = 1e-3 1/s) the cutoff lies at σ̄/g = (1e-27)^(1/100).
+TEST(Viscoplastic, PowerLawIsExactAboveTheNegligibleRateAndZeroBelow) {
+  const ViscoplasticParams p = ViscoplasticParams::al6061_t6();
+  const Viscoplastic vp(p);
+  const double T = p.reference_temperature_K, g = vp.flow_stress(0, T);
+  const double cut = std::pow(1e-30 / p.reference_strain_rate, 1 / p.rate_sensitivity);
+  EXPECT_NEAR(cut, 0.5370, 1e-4);
+  for (const double ratio : {cut * (1 + 1e-9), 0.6, 0.9, 1.0, 1.05}) {
+    const double exact = p.reference_strain_rate * std::pow(ratio, p.rate_sensitivity);
+    EXPECT_NEAR(vp.plastic_strain_rate(ratio * g, 0, T), exact, 1e-9 * exact) << "sigma_bar/g = " << ratio;
+  }
+  EXPECT_GE(vp.plastic_strain_rate(cut * (1 + 1e-9) * g, 0, T), 1e-30);
+  for (const double ratio : {cut * (1 - 1e-9), 0.5, 0.1, 1e-3, 0.0, -1.0})
+    EXPECT_EQ(vp.plastic_strain_rate(ratio * g, 0, T), 0.0) << "sigma_bar/g = " << ratio;
+  // A fast reference rate moves the cutoff down, but never below exp(-230) (exp's slow underflow path).
+  ViscoplasticParams fast = p;
+  fast.reference_strain_rate = 1e4;
+  const Viscoplastic vf(fast);
+  const double cut_fast = std::pow(1e-30 / 1e4, 1 / p.rate_sensitivity);
+  EXPECT_GT(vf.plastic_strain_rate(cut_fast * 1.001 * g, 0, T), 0.0);
+  EXPECT_EQ(vf.plastic_strain_rate(cut_fast * 0.999 * g, 0, T), 0.0);
+}

@@ -16,9 +16,13 @@ using Eigen::Matrix3d;
 
 // exp(200) ≈ 7e86: far beyond any physical overstress, yet products with moduli and Δt stay finite.
 constexpr double kMaxLogRateRatio = 200.0;
-// Below exp(−230) ≈ 1e-100 the rate is zero for any run (ε̄ < 1e-100 per second at ε̇0 = 1): returning 0
-// there skips the flow terms for the elastic majority of particles and keeps exp() out of its slow
-// underflow path, which profiling showed costing as much as the rest of libm.
+// A rate below 1e-30 1/s is zero for any run: it adds less than 1e-30 to ε̄ in a second, and the stress it
+// relaxes, 3G ε̄̇ Δt per step, lies more than ten decades under the round-off of the flow stress. With m = 100 and ε̇0 = 1e-3 1/s
+// this is σ̄ < 0.54 g, so the flow terms (log, exp, pow) are skipped for the elastic bulk of a loaded tube,
+// which a cutoff of a fixed exp(−230) (σ̄ < 0.1 g at m = 100) did not do.
+constexpr double kNegligibleRate_per_s = 1e-30;
+// The floor of the cutoff keeps exp() out of its slow underflow path whatever ε̇0 is; profiling showed that path
+// costing as much as the rest of libm.
 constexpr double kMinLogRateRatio = -230.0;
 // Keeps g > 0 when the softening laws are extrapolated far beyond their fitted range.
 constexpr double kMinSofteningFactor = 1e-3;
@@ -69,6 +73,11 @@ Viscoplastic::Viscoplastic(const ViscoplasticParams& params) : p_(params) {
   require(p_.substep_flow_stress_change > 0, "substep_flow_stress_change must be > 0");
   require(p_.max_substep_levels >= 0 && p_.max_substep_levels <= 20,
           "max_substep_levels must lie in [0, 20]");
+  min_log_rate_ratio_ =
+      std::clamp(std::log(kNegligibleRate_per_s / p_.reference_strain_rate), kMinLogRateRatio, 0.0);
+  // 1e-12 below the exact ratio: round-off in log(σ̄/g) (~1e-16 relative) cannot move a stress ratio this far
+  // below the cutoff back above it, so the shortcut returns 0 only where the full formula would.
+  zero_rate_stress_ratio_ = std::exp(min_log_rate_ratio_ / p_.rate_sensitivity) * (1 - 1e-12);
 }
 
 Viscoplastic::Elastic Viscoplastic::elastic(double T_K) const {
@@ -110,9 +119,9 @@ Viscoplastic::Flow Viscoplastic::flow(double eqps, double T_K) const {
 }
 
 double Viscoplastic::power_law(double sigma_bar_Pa, double g_Pa) const {
-  if (!(sigma_bar_Pa > 0)) return 0;
+  if (!(sigma_bar_Pa > zero_rate_stress_ratio_ * g_Pa)) return 0;
   const double x = std::min(p_.rate_sensitivity * std::log(sigma_bar_Pa / g_Pa), kMaxLogRateRatio);
-  if (x < kMinLogRateRatio) return 0;
+  if (x < min_log_rate_ratio_) return 0;
   return p_.reference_strain_rate * std::exp(x);
 }
 
@@ -195,7 +204,8 @@ Viscoplastic::StepCheck Viscoplastic::single_step(const Matrix3d& F_a, const Mat
 
   const double eqps_new = eqps_n + dt * rate_theta;
   const double T_new = T_n + dt * T_dot;
-  const Flow fl_new = flow(eqps_new, T_new);
+  // An elastic step leaves ε̄ and T as they were, and so g: skip the second evaluation (pow, exp).
+  const Flow fl_new = eqps_new == eqps_n && T_new == T_n ? fl : flow(eqps_new, T_new);
   const double rate_new = power_law(equivalent_stress(tau_new), fl_new.g_Pa);
 
   const bool ok =

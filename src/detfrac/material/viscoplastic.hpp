@@ -151,6 +151,10 @@ class Viscoplastic {
                  int level, int max_levels, UpdateInfo& info) const;
 
   ViscoplasticParams p_;
+  // The power law is zero below x = m ln(σ̄/g) = min_log_rate_ratio_; below σ̄/g = zero_rate_stress_ratio_
+  // (a hair under exp(min_log_rate_ratio_ / m)) it returns 0 without the log and exp.
+  double min_log_rate_ratio_ = 0;
+  double zero_rate_stress_ratio_ = 0;
 };
 
 }  // namespace detfrac::material
