@@ -22,7 +22,8 @@ Definitions (in the reference configuration, angles from the notch line in [-180
   * branched: that side's links reach at least BRANCH_DEG from the notch line on both sides of it
     (a crack that turns one way is helical; one that runs both ways has bifurcated);
   * severed: summary.json severed_upstream / severed_downstream (no chain of unbroken links from the wall
-    behind the notch to that end ring); in brackets in the table, the ligament: the fewest particles whose
+    behind the notch to that end ring), with the time of the first output frame found so (severed_*_time_s;
+    the severance happened within one output.interval before it); in brackets in the table, the ligament: the fewest particles whose
     removal would sever that side (summary.json ligament_particles_*), the same through the uncracked wall
     alone (cohesive ties ignored, ligament_unbroken_particles_*), of the value on the uncracked tube
     (ligament_intact_particles_*).
@@ -78,6 +79,10 @@ def metrics(out, until_s=None):
         "severed": bool(fr.get("severed", False)),
         "severed_upstream": bool(fr.get("severed_upstream", False)),
         "severed_downstream": bool(fr.get("severed_downstream", False)),
+        # The first output frame at which each side was found severed (None: not severed, or a run before
+        # session 12); the severance happened within one output.interval before it.
+        "severed_upstream_time_s": fr.get("severed_upstream_time_s"),
+        "severed_downstream_time_s": fr.get("severed_downstream_time_s"),
         "free_particles": fr.get("free_particles", 0),
         # The narrowest ligament left between the wall behind the notch and each end, in particles, and its value
         # on the uncracked tube (summary.json; 0 = severed); None from runs before it was reported.
@@ -139,6 +144,9 @@ def yn(b):
 
 def severed_cell(r, side):
     lig = r.get(f"ligament_{side}")
+    t = r.get(f"severed_{side}_time_s")
+    if r[f"severed_{side}"] and t is not None:
+        return f"yes (by {1e3 * t:.2f} ms)"
     if lig is None or r[f"severed_{side}"]:
         return yn(r[f"severed_{side}"])
     return f"no ({lig}, {r[f'ligament_unbroken_{side}']} of {r[f'ligament_intact_{side}']})"

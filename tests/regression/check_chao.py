@@ -109,8 +109,10 @@ def main(argv):
     if not ok:
         fails.append("turned_downstream")
     for side in ("upstream", "downstream"):
-        ok = not m[f"severed_{side}"]
-        print(f"{'ok  ' if ok else 'FAIL'} not severed {side} at {END}")
+        # The severance time of summary.json is that of the first output frame found severed: none here.
+        ok = not m[f"severed_{side}"] and m[f"severed_{side}_time_s"] is None
+        print(f"{'ok  ' if ok else 'FAIL'} not severed {side} at {END} (severance time: "
+              f"{m[f'severed_{side}_time_s']})")
         if not ok:
             fails.append(f"severed_{side}")
     print(json.dumps({k: m[k] for k in ("broken_links", "wall_s", "node_steps_per_s")}))

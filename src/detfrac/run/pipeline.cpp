@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -260,28 +261,70 @@ void write_crack_map(const fracture::LinkBreaker& br, const fs::path& path) {
   t.write(path);
 }
 
+// The wall behind the notch: the ring at the notch centre, within 45° of the side opposite the notch. Each
+// side of the notch is severed on its own (the 3 in Chao tube failed on both) when no chain of links joins
+// this set to that end of the tube.
+std::vector<std::int32_t> wall_behind_notch(const Case& c, const Setup& s) {
+  std::vector<std::int32_t> back;
+  const auto& X = s.tube.position_m;
+  const double half_dz = 0.5 * s.tube.lattice.dz_m;
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    const double dth = std::remainder(std::atan2(X[i].y(), X[i].x()) - c.notch.theta_rad - std::numbers::pi,
+                                      2 * std::numbers::pi);
+    if (std::abs(X[i].z() - c.notch.z_center_m) <= half_dz && std::abs(dth) < std::numbers::pi / 4)
+      back.push_back(static_cast<std::int32_t>(i));
+  }
+  return back;
+}
+
+// When the tube first came apart: end to end, and on each side of the notch. Checked at the output frames
+// only (a union-find over every link, ~N·55 operations, would cost a few per cent at every step), so each
+// time is that of the first frame at which the side was found severed: the severance happened within one
+// output.interval before it. Links never heal, so once severed a side stays severed.
+struct SeveranceTimes {
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  std::array<double, 3> at_s{kNever, kNever, kNever};  // end to end, upstream, downstream
+  static constexpr std::array<const char*, 3> kWhat{"end to end", "upstream of the notch",
+                                                    "downstream of the notch"};
+
+  void check(const Case& c, const Setup& s, const fracture::LinkBreaker& br, double t_s) {
+    if (br.broken_links() == 0) return;
+    if (back.empty() && c.notch.enabled) back = wall_behind_notch(c, s);
+    const auto& up = s.tube.upstream_end;
+    const auto& down = s.tube.downstream_end;
+    for (std::size_t k = 0; k < at_s.size(); ++k) {
+      if (std::isfinite(at_s[k]) || (k > 0 && !c.notch.enabled)) continue;
+      const bool cut = k == 0 ? br.severed(up, down) : k == 1 ? br.severed(up, back) : br.severed(back, down);
+      if (!cut) continue;
+      at_s[k] = t_s;
+      spdlog::info("the tube is severed {} by t = {:.6g} s (first output frame found so)", kWhat[k], t_s);
+    }
+  }
+  static nlohmann::ordered_json json(double t_s) {
+    return std::isfinite(t_s) ? nlohmann::ordered_json(t_s) : nlohmann::ordered_json();
+  }
+
+ private:
+  std::vector<std::int32_t> back;
+};
+
 void add_fracture_summary(const Case& c, const FractureModel& f, const solid::Solid& sol, const Setup& s,
-                          nlohmann::ordered_json& fj, const fs::path& ligament_csv) {
+                          const SeveranceTimes& sev, nlohmann::ordered_json& fj,
+                          const fs::path& ligament_csv) {
   const auto& br = *f.breaker;
   double first = std::numeric_limits<double>::infinity();
   for (const auto& l : br.broken()) first = std::min(first, l.separated_s);
   fj["broken_links"] = br.separated_links();
   fj["cut_links"] = br.broken_links();
   fj["severed"] = br.severed(s.tube.upstream_end, s.tube.downstream_end);
+  fj["severed_time_s"] = SeveranceTimes::json(sev.at_s[0]);
   if (c.notch.enabled) {
-    // Each side of the notch on its own (the 3 in Chao tube failed on both): is the wall behind the notch
-    // (the ring at the notch centre, within 45° of the opposite side) cut off from that end?
-    std::vector<std::int32_t> back;
+    const std::vector<std::int32_t> back = wall_behind_notch(c, s);
     const auto& X = s.tube.position_m;
-    const double half_dz = 0.5 * s.tube.lattice.dz_m;
-    for (std::size_t i = 0; i < X.size(); ++i) {
-      const double dth = std::remainder(std::atan2(X[i].y(), X[i].x()) - c.notch.theta_rad - std::numbers::pi,
-                                        2 * std::numbers::pi);
-      if (std::abs(X[i].z() - c.notch.z_center_m) <= half_dz && std::abs(dth) < std::numbers::pi / 4)
-        back.push_back(static_cast<std::int32_t>(i));
-    }
     fj["severed_upstream"] = br.severed(s.tube.upstream_end, back);
     fj["severed_downstream"] = br.severed(back, s.tube.downstream_end);
+    fj["severed_upstream_time_s"] = SeveranceTimes::json(sev.at_s[1]);
+    fj["severed_downstream_time_s"] = SeveranceTimes::json(sev.at_s[2]);
     // How near each side is to severed: the fewest particles whose removal would cut the wall behind the
     // notch off from that end (0 = severed); the same through the uncracked wall alone (ties ignored), and on
     // the uncracked tube for reference; ligament.csv: where.
@@ -549,6 +592,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   };
   double next_output = c.output.interval_s;
   double wall_before_s = 0;  // of the runs this one continues
+  SeveranceTimes severance;
   if (restart) {
     const auto& a = *restart;
     const std::size_t hc = history.columns().size();
@@ -576,6 +620,11 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     next_output = sc[1];
     wall_before_s = sc[2];
     frame = static_cast<int>(a.get_int("run.frame"));
+    // Checkpoints before session 12 lack the times: a side already severed then is found at the next frame.
+    if (a.has("run.severed_s")) {
+      const auto& sv = a.get<double>("run.severed_s", 1, severance.at_s.size());
+      std::copy(sv.begin(), sv.end(), severance.at_s.begin());
+    }
     const auto& pvd_t = a.get<double>("run.pvd_times");
     std::istringstream names(a.get_text("run.pvd_names"));
     std::vector<std::pair<double, std::string>> entries;
@@ -610,6 +659,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     a.put("run.peak_time", peak_time);
     a.put("run.scalars", std::vector<double>{imbalance_max_J, next_output, wall_now_s()});
     a.put_int("run.frame", frame);
+    a.put("run.severed_s", std::vector<double>(severance.at_s.begin(), severance.at_s.end()));
     std::vector<double> pvd_t;
     std::string pvd_names, timer_names;
     for (const auto& [t, name] : pvd.entries()) {
@@ -645,6 +695,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
       if (sol.time_s() >= next_output - 1e-3 * sol.time_step_s() || sol.time_s() >= t_stop) {
         snapshot();
         next_output += c.output.interval_s;
+        if (fracture.breaker) severance.check(c, s, *fracture.breaker, sol.time_s());
       }
       progress.update(sol.time_s(), sol.steps());
       if (g_stop_signal != 0) {
@@ -739,7 +790,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   }
   if (gas_run) gas::add_gas_summary(*gas_run, j);
   if (fracture.breaker)
-    add_fracture_summary(c, fracture, sol, s, j["fracture"], opt.out_dir / "ligament.csv");
+    add_fracture_summary(c, fracture, sol, s, severance, j["fracture"], opt.out_dir / "ligament.csv");
   auto& tj = j["timers_s"];
   for (const auto& name : timers.names()) tj[name] = timers.seconds(name);
   io::write_text_file(opt.out_dir / "summary.json", j.dump(2) + "\n");
