@@ -201,7 +201,7 @@ TEST(DeckDidYouMean, EditDistance) {
 // --restart's deck comparison (run::restart_new_keys): the resolved decks of the checkpoint and of the
 // continuing run must agree except in time.end, [output] and [provenance]; a key the checkpoint's build did
 // not have (here: its line removed from the saved deck) is accepted and reported; a changed value, or a key
-// the new build dropped, is refused.
+// the new build dropped, is refused; the comments the resolved deck adds ("# default", units) do not count.
 TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
   const std::string now = deck::load_text("", "a.toml").resolved_toml;
   EXPECT_EQ(run::restart_new_keys(now, now), std::vector<std::string>{});
@@ -221,4 +221,17 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
   EXPECT_FALSE(run::restart_new_keys(now, older).has_value()) << "a key dropped by the new build";
   const std::string changed = deck::load_text("", "a.toml", {"fracture.erosion=false"}).resolved_toml;
   EXPECT_FALSE(run::restart_new_keys(now, changed).has_value()) << "a changed value";
+  // The resolved deck annotates a key left at its default ("  # default"); set to that value explicitly, it
+  // is the same deck.
+  const std::string explicit_default =
+      deck::load_text("", "a.toml", {"fracture.erosion=true", "fracture.corrected_forces=\"conjugate\""})
+          .resolved_toml;
+  ASSERT_NE(explicit_default, now) << "premise: the annotations differ";
+  EXPECT_EQ(run::restart_new_keys(now, explicit_default), std::vector<std::string>{});
+  EXPECT_EQ(run::restart_new_keys(explicit_default, now), std::vector<std::string>{});
+  // A '#' inside a string is not a comment: what follows it still counts.
+  const std::string hash_a = deck::load_text("", "a.toml", {"case.description=\"shot # 1\""}).resolved_toml;
+  const std::string hash_b = deck::load_text("", "a.toml", {"case.description=\"shot # 2\""}).resolved_toml;
+  EXPECT_EQ(run::restart_new_keys(hash_a, hash_a), std::vector<std::string>{});
+  EXPECT_FALSE(run::restart_new_keys(hash_a, hash_b).has_value()) << "a changed string after a '#'";
 }

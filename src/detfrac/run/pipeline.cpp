@@ -395,12 +395,26 @@ extern "C" void on_stop_signal(int sig) {
 // the [output] table (snapshot fields and interval, checkpoint interval: none of them changes the physics),
 // and [provenance] (a rebuilt binary may continue a run; run_case warns when the git hash differs). One
 // "[section] key = value" line each.
+// A resolved-deck line without its annotation ("  # 0.00059 s", "  # default"): a key set to its default
+// value must compare equal to the key left at it. A '#' inside a quoted string is not a comment.
+std::string without_comment(const std::string& line) {
+  bool quoted = false;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    if (line[k] == '"' && (k == 0 || line[k - 1] != '\\')) quoted = !quoted;
+    if (line[k] == '#' && !quoted) {
+      const auto end = line.find_last_not_of(' ', k == 0 ? 0 : k - 1);
+      return k == 0 || end == std::string::npos ? std::string() : line.substr(0, end + 1);
+    }
+  }
+  return line;
+}
+
 std::vector<std::string> restart_identity(const std::string& resolved_toml) {
   std::istringstream in(resolved_toml);
-  std::string line, section;
+  std::string raw, section;
   std::vector<std::string> out;
-  while (std::getline(in, line)) {
-    if (line.rfind('#', 0) == 0) continue;
+  while (std::getline(in, raw)) {
+    const std::string line = without_comment(raw);
     if (line.rfind('[', 0) == 0) {
       section = line;
       continue;
