@@ -278,9 +278,9 @@ std::vector<std::int32_t> wall_behind_notch(const Case& c, const Setup& s) {
 }
 
 // When the tube first came apart: end to end, and on each side of the notch. Checked at the output frames
-// only (a union-find over every link, ~N·55 operations, would cost a few per cent at every step), so each
-// time is that of the first frame at which the side was found severed: the severance happened within one
-// output.interval before it. Links never heal, so once severed a side stays severed.
+// only, not at every step (each check is a union-find over every link), so each time is that of the first
+// frame at which the side was found severed: the severance happened within one output.interval before it.
+// Links never heal, so once severed a side stays severed.
 struct SeveranceTimes {
   static constexpr double kNever = std::numeric_limits<double>::infinity();
   std::array<double, 3> at_s{kNever, kNever, kNever};  // end to end, upstream, downstream
@@ -391,10 +391,6 @@ extern "C" void on_stop_signal(int sig) {
   g_stop_signal = sig;
 }
 
-// The resolved deck without what a restart may change: the header comment (version, git hash), time.end and
-// the [output] table (snapshot fields and interval, checkpoint interval: none of them changes the physics),
-// and [provenance] (a rebuilt binary may continue a run; run_case warns when the git hash differs). One
-// "[section] key = value" line each.
 // A resolved-deck line without its annotation ("  # 0.00059 s", "  # default"): a key set to its default
 // value must compare equal to the key left at it. A '#' inside a quoted string is not a comment.
 std::string without_comment(const std::string& line) {
@@ -409,6 +405,11 @@ std::string without_comment(const std::string& line) {
   return line;
 }
 
+// The resolved deck without what a restart may change: its comments (the header's version and git hash, each
+// line's annotation), time.end and
+// the [output] table (snapshot fields and interval, checkpoint interval: none of them changes the physics),
+// and [provenance] (a rebuilt binary may continue a run; run_case warns when the git hash differs). One
+// "[section] key = value" line each.
 std::vector<std::string> restart_identity(const std::string& resolved_toml) {
   std::istringstream in(resolved_toml);
   std::string raw, section;
