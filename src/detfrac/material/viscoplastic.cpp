@@ -17,12 +17,12 @@ using Eigen::Matrix3d;
 // exp(200) ≈ 7e86: far beyond any physical overstress, yet products with moduli and Δt stay finite.
 constexpr double kMaxLogRateRatio = 200.0;
 // A rate below 1e-30 1/s is zero for any run: it adds less than 1e-30 to ε̄ in a second, and the stress it
-// relaxes, 3G ε̄̇ Δt per step, lies more than ten decades under the round-off of the flow stress. With m = 100 and ε̇0 = 1e-3 1/s
-// this is σ̄ < 0.54 g, so the flow terms (log, exp, pow) are skipped for the elastic bulk of a loaded tube,
-// which a cutoff of a fixed exp(−230) (σ̄ < 0.1 g at m = 100) did not do.
+// relaxes, 3G ε̄̇ Δt per step, lies more than ten decades under the round-off of the flow stress. With m = 100
+// and ε̇0 = 1e-3 1/s this is σ̄ < 0.54 g, so the flow terms (log, exp, pow) are skipped for the elastic bulk of
+// a loaded tube, which a cutoff of a fixed exp(−230) (σ̄ < 0.1 g at m = 100) did not do.
 constexpr double kNegligibleRate_per_s = 1e-30;
-// The floor of the cutoff keeps exp() out of its slow underflow path whatever ε̇0 is; profiling showed that path
-// costing as much as the rest of libm.
+// The floor of the cutoff keeps exp() out of its slow underflow path whatever ε̇0 is; profiling showed that
+// path costing as much as the rest of libm.
 constexpr double kMinLogRateRatio = -230.0;
 // Keeps g > 0 when the softening laws are extrapolated far beyond their fitted range.
 constexpr double kMinSofteningFactor = 1e-3;
