@@ -23,10 +23,10 @@ Definitions (in the reference configuration, angles from the notch line in [-180
     (a crack that turns one way is helical; one that runs both ways has bifurcated);
   * severed: summary.json severed_upstream / severed_downstream (no chain of unbroken links from the wall
     behind the notch to that end ring), with the time of the first output frame found so (severed_*_time_s;
-    the severance happened within one output.interval before it); in brackets in the table, the ligament: the fewest particles whose
-    removal would sever that side (summary.json ligament_particles_*), the same through the uncracked wall
-    alone (cohesive ties ignored, ligament_unbroken_particles_*), of the value on the uncracked tube
-    (ligament_intact_particles_*).
+    the severance happened within one output.interval before it); in brackets in the table, the ligament:
+    the fewest particles whose removal would sever that side (summary.json ligament_particles_*), the same
+    through the uncracked wall alone (cohesive ties ignored, ligament_unbroken_particles_*), of the value on
+    the uncracked tube (ligament_intact_particles_*).
 """
 import json
 import math
