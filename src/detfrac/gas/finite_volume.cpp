@@ -7,6 +7,7 @@
 
 #include "detfrac/core/errors.hpp"
 #include "detfrac/gas/riemann.hpp"
+#include "detfrac/gas/vent.hpp"
 
 namespace detfrac::gas {
 
@@ -78,10 +79,49 @@ void FiniteVolume::transport(double dt) {
   }
 }
 
+void FiniteVolume::vent(double dt) {
+  if (vent_.area_m2_per_m.empty()) return;
+  const Eos& eos = pb_.eos;
+  const double A_bore = vent_.cross_section_m2;
+  for (std::size_t i = 0; i < U_.size(); ++i) {
+    const double xc = x(i);
+    const double area = vent_.area_m2(xc - 0.5 * dx_, xc + 0.5 * dx_);
+    if (!(area > 0)) continue;
+    const Prim w = eos.to_prim(U_[i]);
+    const double s =
+        vent_mass_ratio(eos.gamma, w.rho, w.p, area, A_bore * dx_, vent_.discharge, vent_.ambient_Pa, dt);
+    if (s >= 1) continue;
+    vented_kg_m2_ += (1 - s) * w.rho * dx_;
+    U_[i] = eos.to_cons(vented(eos, w, s));
+  }
+}
+
+double FiniteVolume::mass_kg_m2() const {
+  double m = 0;
+  for (const auto& U : U_) m += U.rho * dx_;
+  return m;
+}
+
+void FiniteVolume::save_state(StateArchive& a, const std::string& prefix) const {
+  std::vector<double> flat;
+  flat.reserve(4 * U_.size());
+  for (const auto& U : U_) flat.insert(flat.end(), {U.rho, U.mom, U.E, U.rhoY});
+  a.put(prefix + ".cons", std::move(flat), 4);
+  save_common(a, prefix);
+}
+
+void FiniteVolume::restore_state(const StateArchive& a, const std::string& prefix) {
+  const auto& flat = a.get<double>(prefix + ".cons", 4, U_.size());
+  for (std::size_t i = 0; i < U_.size(); ++i)
+    U_[i] = {flat[4 * i], flat[4 * i + 1], flat[4 * i + 2], flat[4 * i + 3]};
+  restore_common(a, prefix);
+}
+
 void FiniteVolume::step(double dt) {
   react(0.5 * dt);
   transport(dt);
   react(0.5 * dt);
+  vent(dt);
   t_ += dt;
   ++steps_;
 }

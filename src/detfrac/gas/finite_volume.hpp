@@ -16,10 +16,14 @@ class FiniteVolume final : public Solver {
   double x(std::size_t i) const override { return pb_.x0_m + (static_cast<double>(i) + 0.5) * dx_; }
   Prim w(std::size_t i) const override { return pb_.eos.to_prim(U_[i]); }
   double width(std::size_t) const override { return dx_; }
+  double mass_kg_m2() const override;
+  void save_state(StateArchive& a, const std::string& prefix) const override;
+  void restore_state(const StateArchive& a, const std::string& prefix) override;
 
  private:
   void transport(double dt);
   void react(double dt);
+  void vent(double dt);
   Problem pb_;
   double dx_;
   std::vector<Cons> U_;

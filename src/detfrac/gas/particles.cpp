@@ -8,6 +8,7 @@
 
 #include "detfrac/core/errors.hpp"
 #include "detfrac/gas/riemann.hpp"
+#include "detfrac/gas/vent.hpp"
 
 namespace detfrac::gas {
 
@@ -146,6 +147,52 @@ void Particles::react(double dt) {
   }
 }
 
+void Particles::vent(double dt) {
+  if (vent_.area_m2_per_m.empty()) return;
+  const Eos& eos = pb_.eos;
+  for (std::size_t i = 0; i < m_.size(); ++i) {
+    const double area = vent_.area_m2(xf_[i], xf_[i + 1]);
+    if (!(area > 0)) continue;
+    const double V = xf_[i + 1] - xf_[i];
+    const Prim w = eos.to_prim(cons(i, xf_, mom_, E_));
+    const double s = vent_mass_ratio(eos.gamma, w.rho, w.p, area, vent_.cross_section_m2 * V, vent_.discharge,
+                                     vent_.ambient_Pa, dt);
+    if (s >= 1) continue;
+    vented_kg_m2_ += (1 - s) * m_[i];
+    // The particle keeps its faces: the gas left behind fills it at the lower density.
+    const Cons U = eos.to_cons(vented(eos, w, s));
+    m_[i] = U.rho * V;
+    mom_[i] = U.mom * V;
+    E_[i] = U.E * V;
+    mY_[i] = U.rhoY * V;
+  }
+}
+
+double Particles::mass_kg_m2() const {
+  double m = 0;
+  for (double mi : m_) m += mi;
+  return m;
+}
+
+void Particles::save_state(StateArchive& a, const std::string& prefix) const {
+  a.put(prefix + ".mass", m_);
+  a.put(prefix + ".faces", xf_);
+  a.put(prefix + ".momentum", mom_);
+  a.put(prefix + ".energy", E_);
+  a.put(prefix + ".reactant", mY_);
+  save_common(a, prefix);
+}
+
+void Particles::restore_state(const StateArchive& a, const std::string& prefix) {
+  const std::size_t n = m_.size();
+  m_ = a.get<double>(prefix + ".mass", 1, n);
+  xf_ = a.get<double>(prefix + ".faces", 1, n + 1);
+  mom_ = a.get<double>(prefix + ".momentum", 1, n);
+  E_ = a.get<double>(prefix + ".energy", 1, n);
+  mY_ = a.get<double>(prefix + ".reactant", 1, n);
+  restore_common(a, prefix);
+}
+
 void Particles::step(double dt) {
   react(0.5 * dt);
   const std::size_t n = m_.size();
@@ -166,6 +213,7 @@ void Particles::step(double dt) {
     E_[i] = 0.5 * (E_[i] + E1_[i] + dt * dE_[i]);
   }
   react(0.5 * dt);
+  vent(dt);
   t_ += dt;
   ++steps_;
 }

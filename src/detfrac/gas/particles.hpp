@@ -1,7 +1,7 @@
 // particles.hpp — Lagrangian Godunov particle method (see solver.hpp).
-// Particle i has a fixed mass m_i, momentum m_i u_i, total energy m_i E_i (chemical part included) and
-// reactant m_i Y_i, and occupies [x_{i−½}, x_{i+½}]. Between neighbours i and i+1 the Riemann problem
-// of their reconstructed states gives (p*, u*); then
+// Particle i has a fixed mass m_i (fixed but for what venting takes, gas/vent.hpp), momentum m_i u_i, total
+// energy m_i E_i (chemical part included) and reactant m_i Y_i, and occupies [x_{i−½}, x_{i+½}]. Between
+// neighbours i and i+1 the Riemann problem of their reconstructed states gives (p*, u*); then
 //   dx_{i+½}/dt = u*_{i+½},  d(m u)_i/dt = p*_{i−½} − p*_{i+½},  d(m E)_i/dt = (p*u*)_{i−½} − (p*u*)_{i+½},
 // which conserves mass, momentum and energy exactly and changes each particle's volume by exactly the
 // work term's velocity (no p dV inconsistency). Reconstruction: minmod-limited linear in the mass
@@ -21,8 +21,12 @@ class Particles final : public Solver {
   double x(std::size_t i) const override { return 0.5 * (xf_[i] + xf_[i + 1]); }
   Prim w(std::size_t i) const override { return pb_.eos.to_prim(cons(i, xf_, mom_, E_)); }
   double width(std::size_t i) const override { return xf_[i + 1] - xf_[i]; }
+  double mass_kg_m2() const override;
+  void save_state(StateArchive& a, const std::string& prefix) const override;
+  void restore_state(const StateArchive& a, const std::string& prefix) override;
 
  private:
+  void vent(double dt);
   Cons cons(std::size_t i, const std::vector<double>& xf, const std::vector<double>& mom,
             const std::vector<double>& E) const;
   // Face pressures and velocities of the state (xf, mom, E); second order unless `first_order`.

@@ -2,6 +2,7 @@
 #include "detfrac/gas/solver.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "detfrac/gas/finite_volume.hpp"
 #include "detfrac/gas/particles.hpp"
@@ -31,6 +32,32 @@ double Solver::front_position(double pth) const {
     }
   }
   return x(0);
+}
+
+double Vent::area_m2(double lo, double hi) const {
+  if (area_m2_per_m.empty() || !(hi > lo)) return 0.0;
+  const auto n = static_cast<long>(area_m2_per_m.size());
+  const long k0 = std::max(0L, static_cast<long>(std::floor((lo - x0_m) / dx_m)));
+  const long k1 = std::min(n - 1, static_cast<long>(std::floor((hi - x0_m) / dx_m)));
+  double a = 0;
+  for (long k = k0; k <= k1; ++k) {
+    const double b_lo = x0_m + static_cast<double>(k) * dx_m, b_hi = b_lo + dx_m;
+    const double overlap = std::min(hi, b_hi) - std::max(lo, b_lo);
+    if (overlap > 0) a += overlap * area_m2_per_m[static_cast<std::size_t>(k)];
+  }
+  return a;
+}
+
+void Solver::save_common(StateArchive& a, const std::string& prefix) const {
+  a.put(prefix + ".scalars", std::vector<double>{t_, vented_kg_m2_});
+  a.put_int(prefix + ".steps", steps_);
+}
+
+void Solver::restore_common(const StateArchive& a, const std::string& prefix) {
+  const auto& v = a.get<double>(prefix + ".scalars", 1, 2);
+  t_ = v[0];
+  vented_kg_m2_ = v[1];
+  steps_ = static_cast<long>(a.get_int(prefix + ".steps"));
 }
 
 std::unique_ptr<Solver> make_solver(Scheme scheme, const Problem& problem) {
