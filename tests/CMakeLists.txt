@@ -23,6 +23,10 @@ add_test(NAME severance_times
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_severance.sh $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
 set_tests_properties(severance_times PROPERTIES LABELS verification)
 
+add_test(NAME coupled_venting
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_coupled.sh $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
+set_tests_properties(coupled_venting PROPERTIES LABELS verification)
+
 add_test(NAME deck_doc_in_sync
   COMMAND bash -c "$<TARGET_FILE:detfrac> deck-doc | diff -u ${PROJECT_SOURCE_DIR}/docs/deck.md - && echo 'docs/deck.md matches the schema'")
 set_tests_properties(deck_doc_in_sync PROPERTIES LABELS unit)

@@ -73,6 +73,12 @@ TEST(Deck, NonPositiveSizes) {
   expect_error("[notch]\nlength = \"0 mm\"\n", {"notch.length", "> 0 m"});
 }
 
+TEST(Deck, CoupledVentingNeedsTheGasRun) {
+  expect_error("[load]\nsource = \"cj_tz\"\nventing = \"coupled\"\n",
+               {"deck.toml:3", "load.venting", "load.source = \"gas\"", "\"none\", \"exponential\""});
+  expect_error("[load]\ndischarge_coefficient = 0\n", {"load.discharge_coefficient", "(0, 1]"});
+}
+
 TEST(Deck, TooFewLayers) {
   expect_error("[particles]\nlayers = 1\n", {"deck.toml:2", "particles.layers", "[2, 16]"});
 }

@@ -15,7 +15,7 @@ enum class PathMode { uniaxial_stress, uniaxial_strain, simple_shear };
 enum class LoadSource { none, static_pressure, step, cj_tz, gas, table };
 // Pressure relief through opened cracks (methods.md §5 (ii)): none (the rigid-tube load everywhere, as the
 // seed), or an exponential fall of the load near every separated crack link.
-enum class Venting { none, exponential };
+enum class Venting { none, exponential, coupled };
 enum class FractureCriterion { max_principal, plastic_strain };
 // Where the maximum-principal criterion reads the stress: at the particle, or averaged through the wall.
 enum class FractureStress { particle, through_thickness };
@@ -90,6 +90,7 @@ struct Case {
     std::string file;
     Venting venting;
     double venting_time_s, venting_distance_m;
+    double discharge_coefficient;  // venting = coupled
   } load{};
 
   struct {

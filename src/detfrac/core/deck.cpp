@@ -297,16 +297,25 @@ std::vector<KeySpec> build_schema() {
       "`table`: CSV with header `z_m,t0,t1,...` (s) and one row per station `z, p(t0), p(t1), ...` (Pa).",
       [](Case& c, const std::string& v) { c.load.file = v; }));
   s.push_back(enumeration(
-      "load.venting", {"none", "exponential"}, "none",
+      "load.venting", {"none", "exponential", "coupled"}, "none",
       "Pressure relief through opened cracks (methods.md 5 (ii)): none (the load everywhere, as the paper); "
       "exponential (on the inner surface within `load.venting_distance` of a separated crack link the "
-      "pressure falls as exp(-(t - t_v)/`load.venting_time`), t_v the time the first such link separated). "
-      "Needs fracture.",
+      "pressure falls as exp(-(t - t_v)/`load.venting_time`), t_v the time the first such link separated); "
+      "coupled (two-way: the gas run goes on beside the solid and loses gas through the open area of the "
+      "cracks by the orifice law, choked or subsonic; the pressure drop travels along the tube as the 1D gas "
+      "computes it; needs load.source = \"gas\"; docs/theory.md \"Venting through the cracks\"). Needs "
+      "fracture.",
       [](Case& c, int v) { c.load.venting = static_cast<Venting>(v); }));
   s.push_back(quantity("load.venting_time", time(), "\"0.2 ms\"", positive(),
                        "`venting = exponential`: the decay time tau_v of the pressure near an opened crack "
                        "(methods.md 5 (ii): about V_local / (C_d A_crack c), 0.1-0.5 ms for the Chao tube).",
                        [](Case& c, double v) { c.load.venting_time_s = v; }));
+  s.push_back(
+      real("load.discharge_coefficient", "0.8", left_open(0.0, 1.0),
+           "`venting = coupled`: C_d of the cracks as orifices (mass flux over the ideal isentropic "
+           "one): about 0.6 for a sharp-edged orifice at small pressure ratios, rising towards 0.8-0.9 "
+           "when choked at the high ratios here (p/p_a of 3-30).",
+           [](Case& c, double v) { c.load.discharge_coefficient = v; }));
   s.push_back(quantity("load.venting_distance", length(), "\"20 mm\"", positive(),
                        "`venting = exponential`: how far from a separated crack link (reference "
                        "configuration) the pressure vents (methods.md 5 (ii): about one crack length).",
@@ -846,6 +855,10 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
         at("particles.spacing"), "particles.spacing",
         fmt::format("{} m leaves fewer than 8 particles around or 4 along the tube; allowed: <= {} m",
                     format_number(c.particles.spacing_m), format_number(std::min(circumference / 8, L / 4))));
+  if (c.load.venting == Venting::coupled && c.load.source != LoadSource::gas)
+    v.error(at("load.venting"), "load.venting",
+            "\"coupled\" vents the live gas run, so it needs load.source = \"gas\"; allowed with other "
+            "sources: \"none\", \"exponential\"");
   if (c.gas.gamma != 0 && c.gas.gamma <= 1)
     v.error(at("gas.gamma"), "gas.gamma",
             fmt::format("{} is not a ratio of specific heats; allowed: 0 (the mixture fit) or (1, 3]",

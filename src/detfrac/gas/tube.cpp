@@ -14,8 +14,7 @@ double crossing_time(const std::vector<double>& t, const std::vector<double>& x,
   return x.empty() || x.front() < xt ? -1.0 : t.front();
 }
 
-TubeResult run_tube(const TubeSpec& s) {
-  const auto wall0 = std::chrono::steady_clock::now();
+Problem tube_problem(const TubeSpec& s) {
   Problem pb;
   pb.eos = s.eos;
   pb.reaction = s.reaction;
@@ -26,9 +25,14 @@ TubeResult run_tube(const TubeSpec& s) {
   pb.left.kind = Boundary::wall;
   pb.right.kind = Boundary::transmissive;
   const double p_ign = s.ignition_pressure_factor * s.cj.p_Pa;
-  pb.initial = [&](double x) {
-    return x < s.ignition_length_m ? Prim{s.rho0_kg_m3, 0, p_ign, 0} : Prim{s.rho0_kg_m3, 0, s.p0_Pa, 1};
-  };
+  const double x_ign = s.ignition_length_m, rho0 = s.rho0_kg_m3, p0 = s.p0_Pa;
+  pb.initial = [=](double x) { return x < x_ign ? Prim{rho0, 0, p_ign, 0} : Prim{rho0, 0, p0, 1}; };
+  return pb;
+}
+
+TubeResult run_tube(const TubeSpec& s) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const Problem pb = tube_problem(s);
   auto solver = make_solver(s.scheme, pb);
   TubeResult r;
   r.cells = pb.cells;

@@ -57,6 +57,9 @@ struct TubeResult {
 };
 
 TubeResult run_tube(const TubeSpec& spec);
+// The solver problem run_tube starts from (closed end, ignition region, open end), for runs that go on
+// beside the solid (gas/coupled.hpp).
+Problem tube_problem(const TubeSpec& spec);
 
 struct TubeFigures {
   double front_speed_m_s = 0, front_origin_t_s = 0;  // x_f ≈ U (t − t_origin)

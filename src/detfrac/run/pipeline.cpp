@@ -26,6 +26,8 @@
 #include "detfrac/core/errors.hpp"
 #include "detfrac/core/progress.hpp"
 #include "detfrac/core/version.hpp"
+#include "detfrac/fracture/openings.hpp"
+#include "detfrac/gas/coupled.hpp"
 #include "detfrac/gas/stage.hpp"
 #include "detfrac/io/atomic_file.hpp"
 #include "detfrac/io/checkpoint.hpp"
@@ -495,9 +497,18 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
                s.neighbours.links(), s.shapes.linear_fallbacks);
   if (c.load.venting != Venting::none && !c.fracture.enabled)
     spdlog::warn(
-        "load.venting = \"exponential\" does nothing with fracture.enabled = false: the wall vents "
-        "only through separated crack links");
-  const auto load = load::make_wall_pressure(c, gas_run ? &gas_run->table : nullptr);
+        "load.venting = \"{}\" does nothing with fracture.enabled = false: the wall vents only through "
+        "separated crack links",
+        c.load.venting == Venting::coupled ? "coupled" : "exponential");
+  const auto table_load = load::make_wall_pressure(c, gas_run ? &gas_run->table : nullptr);
+  // load.venting = "coupled": the gas run goes on beside the solid (gas/coupled.hpp) and is the load.
+  std::unique_ptr<gas::CoupledGas> coupled;
+  if (c.load.venting == Venting::coupled) {
+    auto t = timers.scope("gas");
+    coupled = std::make_unique<gas::CoupledGas>(gas_run->setup, gas_run->result.arrival_t_s, c.tube.length_m,
+                                                c.tube.inner_radius_m, c.load.discharge_coefficient);
+  }
+  const load::WallPressure* load = coupled ? coupled.get() : table_load.get();
   solid::Solid sol(c, s.tube, s.neighbours, s.shapes, *load);
   const FractureModel fracture = attach_fracture(c, s, sol);
   const solid::ProbeSet probes(c, s.tube.position_m, s.cyl, s.tube.volume_m3, s.support);
@@ -541,9 +552,18 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   const double dt = c.time.safety * dt_crit;
   sol.set_time_step(dt);
   if (restart) {
+    if (coupled) coupled->restore_state(*restart);
     if (fracture.breaker) fracture.breaker->restore_state(*restart);
     sol.restore_state(*restart);
   }
+  std::optional<fracture::WallOpenings> openings;
+  if (coupled && fracture.breaker) openings.emplace(s.tube, c.tube.inner_radius_m);
+  auto measure_openings = [&](std::vector<double>& area) {
+    if (openings)
+      openings->measure(*fracture.breaker, sol.position(), sol.time_s(), coupled->bin_m(), area);
+    else
+      std::fill(area.begin(), area.end(), 0.0);
+  };
   const auto total_steps = static_cast<std::int64_t>(std::ceil(c.time.end_s / dt - 1e-9));
   spdlog::info("load: {}", load->describe());
   spdlog::info(
@@ -562,6 +582,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   std::vector<std::string> cols{"time_s"};
   for (const auto& name : probes.names()) cols.push_back(name);
   io::CsvTable probe_table(cols);
+  // venting = coupled: the open area, the gas vented and left, every step (gas_vent.csv).
+  io::CsvTable vent_table({"time_s", "open_area_m2", "vented_mass_kg", "gas_mass_kg"});
   history.reserve(static_cast<std::size_t>(total_steps) + 2);
   probe_table.reserve(static_cast<std::size_t>(total_steps) + 2);
   std::vector<double> peak(probes.size(), -std::numeric_limits<double>::infinity());
@@ -599,6 +621,9 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
       }
     }
     probe_table.add_row(row);
+    if (coupled)
+      vent_table.add_row(
+          {sol.time_s(), coupled->open_area_m2(), coupled->vented_mass_kg(), coupled->gas_mass_kg()});
   };
   int frame = 0;
   auto snapshot = [&]() {
@@ -628,6 +653,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
       history.set_data(a.get<double>("run.history", hc));
     }
     probe_table.set_data(a.get<double>("run.probes", probe_table.columns().size()));
+    if (coupled) vent_table.set_data(a.get<double>("run.vent", vent_table.columns().size()));
     peak = a.get<double>("run.peak", 1, probes.size());
     peak_time = a.get<double>("run.peak_time", 1, probes.size());
     const auto& sc = a.get<double>("run.scalars", 1, 3);
@@ -670,6 +696,10 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     a.put_scalar("run.critical_dt_s", dt_crit);
     a.put("run.history", history.data(), history.columns().size());
     a.put("run.probes", probe_table.data(), probe_table.columns().size());
+    if (coupled) {
+      a.put("run.vent", vent_table.data(), vent_table.columns().size());
+      coupled->save_state(a);
+    }
     a.put("run.peak", peak);
     a.put("run.peak_time", peak_time);
     a.put("run.scalars", std::vector<double>{imbalance_max_J, next_output, wall_now_s()});
@@ -705,6 +735,11 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     // By time, not by step count: fracture may shorten the step (LinkBreaker::gradient_growth).
     const double t_stop = c.time.end_s - 1e-3 * dt;
     while (sol.time_s() < t_stop) {
+      if (coupled) {
+        // The gas must cover the time at which this step evaluates the load (t + dt).
+        auto t = timers.scope("gas");
+        coupled->advance_to(sol.time_s() + sol.time_step_s(), measure_openings);
+      }
       sol.step(timers);
       record();
       if (sol.time_s() >= next_output - 1e-3 * sol.time_step_s() || sol.time_s() >= t_stop) {
@@ -741,6 +776,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   if (failure.empty()) write_checkpoint();
   history.write(opt.out_dir / "history.csv");
   probe_table.write(opt.out_dir / "probes.csv");
+  if (coupled) vent_table.write(opt.out_dir / "gas_vent.csv");
   if (fracture.breaker) write_crack_map(*fracture.breaker, opt.out_dir / "crack_map.csv");
 
   const double energy_error_max = sol.energies().scale_J > 0 ? imbalance_max_J / sol.energies().scale_J : 0.0;
@@ -804,6 +840,16 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     }
   }
   if (gas_run) gas::add_gas_summary(*gas_run, j);
+  if (coupled) {
+    auto& vj = j["venting"];
+    vj["model"] = "coupled";
+    vj["discharge_coefficient"] = c.load.discharge_coefficient;
+    vj["vented_mass_kg"] = coupled->vented_mass_kg();
+    vj["gas_mass_kg"] = coupled->gas_mass_kg();
+    vj["open_area_m2"] = coupled->open_area_m2();
+    vj["max_open_area_m2"] = coupled->max_open_area_m2();
+    vj["gas_steps"] = coupled->gas_steps();
+  }
   if (fracture.breaker)
     add_fracture_summary(c, fracture, sol, s, severance, j["fracture"], opt.out_dir / "ligament.csv");
   auto& tj = j["timers_s"];
