@@ -201,10 +201,50 @@ def unrolled_stress_picture(out):
     return out / "unrolled_stress.png"
 
 
+def venting_picture(out):
+    """load.venting = "coupled": the wall's open area and the gas vented against time, and the notch
+    pressure of the coupled load beside the rigid-tube run's (gas_pressure.csv at the same z)."""
+    if not (out / "gas_vent.csv").exists():
+        return None
+    head, d = read_csv(out / "gas_vent.csv")
+    if d.shape[0] < 2:
+        return None
+    summary = json.loads((out / "summary.json").read_text())
+    col = {h: j for j, h in enumerate(head)}
+    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    t_us = 1e6 * d[:, 0]
+    axes[0].plot(t_us, 1e4 * d[:, col["open_area_m2"]])
+    axes[0].set_ylabel("open area of the wall (cm^2)")
+    axes[1].plot(t_us, 1e3 * d[:, col["vented_mass_kg"]])
+    axes[1].set_ylabel("gas vented (g)")
+    probes = summary.get("solid", {}).get("probes", {})
+    pressure = [name for name, info in probes.items() if info["quantity"] == "pressure"]
+    if pressure and (out / "probes.csv").exists() and (out / "gas_pressure.csv").exists():
+        ph, pd = read_csv(out / "probes.csv")
+        name = pressure[0]
+        z = probes[name]["z_m"]
+        rows = (out / "gas_pressure.csv").read_text().strip().splitlines()
+        ts = np.array([float(v) for v in rows[0].split(",")[1:]])
+        table = np.array([[float(v) for v in r.split(",")] for r in rows[1:]])
+        k = int(np.argmin(np.abs(table[:, 0] - z)))
+        axes[2].plot(1e6 * pd[:, 0], 1e-6 * pd[:, ph.index(name)], label=f"{name}, coupled (vented)")
+        axes[2].plot(1e6 * ts, 1e-6 * table[k, 1:], "--", label=f"rigid-tube run at z = {1e3 * table[k, 0]:.0f} mm")
+        axes[2].legend(fontsize=8)
+    axes[2].set_ylabel("overpressure (MPa)")
+    axes[2].set_xlabel("time (us)")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"{summary['case']}: venting through the cracks (C_d = {summary['venting']['discharge_coefficient']})")
+    fig.tight_layout()
+    fig.savefig(out / "venting.png", dpi=110)
+    plt.close(fig)
+    return out / "venting.png"
+
+
 def main():
     out = Path(sys.argv[1])
     made = []
-    for picture in (lattice_picture, probes_picture, energy_picture, unrolled_stress_picture):
+    for picture in (lattice_picture, probes_picture, energy_picture, unrolled_stress_picture, venting_picture):
         try:
             made.append(picture(out))
         except Exception as e:  # noqa: BLE001 — one broken picture must not cost the others
