@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # test_coupled.sh — the two-way gas load (load.venting = "coupled", gas/coupled.hpp) on a small notched tube
 # cracked by a short detonation run (driver 0.1 m, 60 mm specimen, threshold 0.7 σ0 so it cracks within
-# 80 µs). Checked against the rigid-tube run the same output holds (gas_pressure.csv, the gas stage's table):
+# 80 µs), with the finite-volume gas (the one coupled venting allows). Checked against the rigid-tube run the
+# same output holds (gas_pressure.csv, the gas stage's table):
 #  * with fracture off nothing opens and the live gas is the rigid-tube run: the notch probe's pressure equals
 #    the table's to 1 % over 15-40 µs, after the front (12.5 µs) has passed (they differ only in where each
 #    samples the same solution in time, and in the gas step cut to land on the arrival);
@@ -18,6 +19,7 @@ fail=0
 S=(--threads 1 --set 'tube.length="60 mm"' --set 'notch.z_center="30 mm"' --set 'notch.length="25.4 mm"'
    --set 'particles.spacing="2 mm"' --set 'load.source="gas"' --set 'gas.driver_length="0.1 m"'
    --set fracture.threshold_factor=0.7 --set 'output.interval="10 us"' --set 'load.venting="coupled"'
+   --set 'gas.solver="finite_volume"'
    --set 'probe=[{name = "p_notch", z = "30 mm", theta = "180 deg", quantity = "pressure"}]')
 run() { "$bin" run "$src/cases/chao_2in.toml" "${S[@]}" "$@" >log.txt 2>&1; }
 check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; tail -n 20 log.txt; fail=1; fi; }

@@ -77,6 +77,8 @@ TEST(Deck, CoupledVentingNeedsTheGasRun) {
   expect_error("[load]\nsource = \"cj_tz\"\nventing = \"coupled\"\n",
                {"deck.toml:3", "load.venting", "load.source = \"gas\"", "\"none\", \"exponential\""});
   expect_error("[load]\ndischarge_coefficient = 0\n", {"load.discharge_coefficient", "(0, 1]"});
+  expect_error("[load]\nsource = \"gas\"\nventing = \"coupled\"\n[gas]\nsolver = \"particles\"\n",
+               {"deck.toml:5", "gas.solver", "squeezed", "\"finite_volume\""});
 }
 
 TEST(Deck, TooFewLayers) {

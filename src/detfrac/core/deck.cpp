@@ -303,7 +303,7 @@ std::vector<KeySpec> build_schema() {
       "pressure falls as exp(-(t - t_v)/`load.venting_time`), t_v the time the first such link separated); "
       "coupled (two-way: the gas run goes on beside the solid and loses gas through the open area of the "
       "cracks by the orifice law, choked or subsonic; the pressure drop travels along the tube as the 1D gas "
-      "computes it; needs load.source = \"gas\"; docs/theory.md \"Venting through the cracks\"). Needs "
+      "computes it; needs load.source = \"gas\" and gas.solver = \"finite_volume\"; docs/theory.md \"Venting through the cracks\"). Needs "
       "fracture.",
       [](Case& c, int v) { c.load.venting = static_cast<Venting>(v); }));
   s.push_back(quantity("load.venting_time", time(), "\"0.2 ms\"", positive(),
@@ -859,6 +859,14 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
     v.error(at("load.venting"), "load.venting",
             "\"coupled\" vents the live gas run, so it needs load.source = \"gas\"; allowed with other "
             "sources: \"none\", \"exponential\"");
+  // Measured (session 13): a Lagrangian gas particle that vents keeps losing mass while its neighbours
+  // squeeze it, so its extent, and with it the gas step, falls without bound (the 3 in at 0.7 ms took one
+  // solid step a second). The Eulerian cells of the finite-volume scheme let the gas flow through the vent.
+  if (c.load.venting == Venting::coupled && c.gas.solver == GasSolver::particles)
+    v.error(at("gas.solver"), "gas.solver",
+            "\"particles\" with load.venting = \"coupled\": a venting gas particle is squeezed to nothing by "
+            "its neighbours and the gas step falls without bound; allowed with coupled venting: "
+            "\"finite_volume\"");
   if (c.gas.gamma != 0 && c.gas.gamma <= 1)
     v.error(at("gas.gamma"), "gas.gamma",
             fmt::format("{} is not a ratio of specific heats; allowed: 0 (the mixture fit) or (1, 3]",
