@@ -303,7 +303,8 @@ std::vector<KeySpec> build_schema() {
       "pressure falls as exp(-(t - t_v)/`load.venting_time`), t_v the time the first such link separated); "
       "coupled (two-way: the gas run goes on beside the solid and loses gas through the open area of the "
       "cracks by the orifice law, choked or subsonic; the pressure drop travels along the tube as the 1D gas "
-      "computes it; needs load.source = \"gas\" and gas.solver = \"finite_volume\"; docs/theory.md \"Venting through the cracks\"). Needs "
+      "computes it; needs load.source = \"gas\" and gas.solver = \"finite_volume\"; docs/theory.md \"Venting "
+      "through the cracks\"). Needs "
       "fracture.",
       [](Case& c, int v) { c.load.venting = static_cast<Venting>(v); }));
   s.push_back(quantity("load.venting_time", time(), "\"0.2 ms\"", positive(),
