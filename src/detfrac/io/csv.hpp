@@ -15,9 +15,10 @@ class CsvTable {
   std::size_t rows() const { return data_.size() / std::max<std::size_t>(1, columns_.size()); }
   const std::vector<std::string>& columns() const { return columns_; }
   void write(const std::filesystem::path& path) const;
-  // The rows, row by row (checkpoint/restart).
+  // The rows, row by row (checkpoint/restart). set_data copies into the reserved storage, so a restarted
+  // run still appends without reallocating.
   const std::vector<double>& data() const { return data_; }
-  void set_data(std::vector<double> rows) { data_ = std::move(rows); }
+  void set_data(const std::vector<double>& rows) { data_.assign(rows.begin(), rows.end()); }
 
  private:
   std::vector<std::string> columns_;

@@ -586,6 +586,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   io::CsvTable vent_table({"time_s", "open_area_m2", "vented_mass_kg", "gas_mass_kg"});
   history.reserve(static_cast<std::size_t>(total_steps) + 2);
   probe_table.reserve(static_cast<std::size_t>(total_steps) + 2);
+  if (coupled) vent_table.reserve(static_cast<std::size_t>(total_steps) + 2);
   std::vector<double> peak(probes.size(), -std::numeric_limits<double>::infinity());
   std::vector<double> peak_time(probes.size(), 0.0);
   double imbalance_max_J = 0;                   // energy_error_max = this / the largest energy of the run
