@@ -10,9 +10,9 @@
 //  * an axial cut the whole length (normal e_θ): the links round the tube are chords at dθ/2 to e_θ, so
 //    every bin holds w cos(dθ/2) per unit length exactly;
 //  * a helical cut along the lattice diagonal (one column and one ring per step, at atan(r₀dθ/dz) to the
-//    axis): half the area comes from links round the tube, half from links along it, and away from the
-//    tube ends every bin holds w ℓ/dz per unit length (ℓ the diagonal step), to within the chord factor
-//    1 − cos(dθ/2);
+//    axis): per step one link round the tube (gap w dz/ℓ, standing for h_z) and one along it (gap
+//    w r₀dθ/ℓ, standing for r₀dθ) together give w ℓ, ℓ the diagonal step, so away from the tube ends every
+//    bin holds w ℓ/dz per unit length, to within the chord factor 1 − cos(dθ/2);
 // and that a crack closed again (w = 0) opens nothing, that a link broken after the time measured does not
 // count, and that a bin never opens more than the circumference 2π R_i.
 #include <gtest/gtest.h>
