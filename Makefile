@@ -19,14 +19,11 @@ run: build
 	@$(DETFRAC) run $(CASE) --out $(OUT)
 	@echo "results: $(abspath $(OUT))  (open particles.pvd in ParaView; pictures *.png)"
 
-# Unit tests in parallel. The verification tests two at a time on one OpenMP thread each: several are
-# command-line runs on --threads 1, which left the second core idle when they ran one at a time, and two
-# OpenMP runs of two threads each on two cores would oversubscribe them and slow both several-fold. The
-# regression run last, alone, on both cores.
+# Unit tests in parallel; the verification runs one at a time, each using both cores through OpenMP
+# (two OpenMP runs on two cores would oversubscribe them and slow both several-fold).
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -L unit -j2
-	@OMP_NUM_THREADS=1 ctest --test-dir $(BUILD) --output-on-failure -L verification -j2
-	@ctest --test-dir $(BUILD) --output-on-failure -L regression -j1
+	@ctest --test-dir $(BUILD) --output-on-failure -L 'verification|regression' -j1
 
 test-asan:
 	@$(MAKE) test PRESET=asan
