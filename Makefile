@@ -19,11 +19,13 @@ run: build
 	@$(DETFRAC) run $(CASE) --out $(OUT)
 	@echo "results: $(abspath $(OUT))  (open particles.pvd in ParaView; pictures *.png)"
 
-# Unit tests in parallel; the verification runs one at a time, each using both cores through OpenMP
-# (two OpenMP runs on two cores would oversubscribe them and slow both several-fold).
+# Unit tests in parallel, then the verification and regression tests two at a time on one OpenMP thread
+# each: most are single-threaded or command-line runs on --threads 1, so one at a time left a core idle (a
+# clean-clone CI of session 14 took 1,343 s that way against 906 s two at a time), and two runs of two
+# threads each would oversubscribe the two cores. The longest start first (their COST, tests/CMakeLists.txt).
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -L unit -j2
-	@ctest --test-dir $(BUILD) --output-on-failure -L 'verification|regression' -j1
+	@OMP_NUM_THREADS=1 ctest --test-dir $(BUILD) --output-on-failure -L 'verification|regression' -j2
 
 test-asan:
 	@$(MAKE) test PRESET=asan

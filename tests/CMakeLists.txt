@@ -17,15 +17,15 @@ add_test(NAME cli_contract
 set_tests_properties(cli_contract PROPERTIES LABELS unit)
 add_test(NAME restart_identity
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.sh $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
-set_tests_properties(restart_identity PROPERTIES LABELS verification)
+set_tests_properties(restart_identity PROPERTIES LABELS verification COST 94)
 
 add_test(NAME severance_times
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_severance.sh $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
-set_tests_properties(severance_times PROPERTIES LABELS verification)
+set_tests_properties(severance_times PROPERTIES LABELS verification COST 43)
 
 add_test(NAME coupled_venting
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_coupled.sh $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
-set_tests_properties(coupled_venting PROPERTIES LABELS verification)
+set_tests_properties(coupled_venting PROPERTIES LABELS verification COST 95)
 
 add_test(NAME deck_doc_in_sync
   COMMAND bash -c "$<TARGET_FILE:detfrac> deck-doc | diff -u ${PROJECT_SOURCE_DIR}/docs/deck.md - && echo 'docs/deck.md matches the schema'")
@@ -38,13 +38,19 @@ set_tests_properties(vtu_independent_reader PROPERTIES LABELS unit)
 add_executable(detfrac_verification_tests ${DETFRAC_VERIFICATION_TEST_SOURCES})
 target_link_libraries(detfrac_verification_tests PRIVATE detfrac_lib GTest::gtest_main detfrac_warnings)
 gtest_discover_tests(detfrac_verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
+# The long verification tests' COST (seconds on one core), so that `ctest -j2` starts them first: a fresh
+# clone has no CTestCostData.txt, and ctest otherwise runs in test-number order, leaving a long test alone
+# on one core at the end. The names exist only after discovery, so the properties are set by a file
+# ctest includes after the discovered tests' own.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/verification_costs.cmake)
 
 add_test(NAME paraview_reads_output
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paraview_reads.py $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
 set_tests_properties(paraview_reads_output PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
 # Regression (issue 7): a coarse, short Chao run through the command line, its crack numbers against the
-# reviewed values of tests/regression/check_chao.py. About 5 min on 2 cores.
+# reviewed values of tests/regression/check_chao.py. About 9 min on 2 cores, 15 min on one (`make test` runs
+# it beside the verification tests on one OpenMP thread: the thread count does not change its numbers).
 add_test(NAME chao_regression
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/chao_regression.sh $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
-set_tests_properties(chao_regression PROPERTIES LABELS regression TIMEOUT 1500)
+set_tests_properties(chao_regression PROPERTIES LABELS regression TIMEOUT 1800 COST 900)

@@ -66,17 +66,18 @@ TEST(Tang, ReferenceSchemeGivesPublishedAmplification) {
   EXPECT_NEAR(tang_peak(0.6, 2374, p, 0.3, 0.3 / 2374 + 40e-6) / eps_s, 2.01, 0.03);
 }
 
-TEST(Tang, EfgFollowsTangAtSuperAndSubcriticalSpeeds) {
+// One test per speed, so that `ctest -j2` runs them side by side (together they are the longest
+// verification test, about 540 s on one core). Plain tests rather than TEST_P: ctest names a value-
+// parameterised case with its parameter's bytes, and tests/verification_costs.cmake needs the names.
+static void expect_efg_follows_tang(double L, double U, double x_gauge, double t_end) {
   const double p = 3.378e6;
-  struct Case {
-    double L, U, x, t_end;
-  };
-  for (const Case c : {Case{0.25, 2374, 0.1, 100e-6}, Case{0.2, 1200, 0.1, 0.1 / 1200 + 40e-6},
-                       Case{0.15, 600, 0.075, 0.075 / 600 + 40e-6}}) {
-    SCOPED_TRACE("U = " + std::to_string(c.U) + " m/s");
-    const double tang = tang_peak(c.L, c.U, p, c.x, c.t_end);
-    const double efg = efg_peak(c.L, c.U, p, c.x, c.t_end);
-    EXPECT_NEAR(efg / tang, 1.0, 0.08) << "EFG " << efg << " Tang " << tang;
-    RecordProperty("efg_over_tang_U" + std::to_string(static_cast<int>(c.U)), std::to_string(efg / tang));
-  }
+  const double tang = tang_peak(L, U, p, x_gauge, t_end);
+  const double efg = efg_peak(L, U, p, x_gauge, t_end);
+  EXPECT_NEAR(efg / tang, 1.0, 0.08) << "U = " << U << " m/s: EFG " << efg << " Tang " << tang;
+  ::testing::Test::RecordProperty("efg_over_tang_U" + std::to_string(static_cast<int>(U)), std::to_string(efg / tang));
 }
+
+TEST(Tang, EfgFollowsTangAtTheCjSpeed2374) { expect_efg_follows_tang(0.25, 2374, 0.1, 100e-6); }
+// 1.5 and 0.73 times the flexural critical speed.
+TEST(Tang, EfgFollowsTangAbove1200) { expect_efg_follows_tang(0.2, 1200, 0.1, 0.1 / 1200 + 40e-6); }
+TEST(Tang, EfgFollowsTangBelow600) { expect_efg_follows_tang(0.15, 600, 0.075, 0.075 / 600 + 40e-6); }
