@@ -74,10 +74,17 @@ static void expect_efg_follows_tang(double L, double U, double x_gauge, double t
   const double tang = tang_peak(L, U, p, x_gauge, t_end);
   const double efg = efg_peak(L, U, p, x_gauge, t_end);
   EXPECT_NEAR(efg / tang, 1.0, 0.08) << "U = " << U << " m/s: EFG " << efg << " Tang " << tang;
-  ::testing::Test::RecordProperty("efg_over_tang_U" + std::to_string(static_cast<int>(U)), std::to_string(efg / tang));
+  ::testing::Test::RecordProperty("efg_over_tang_U" + std::to_string(static_cast<int>(U)),
+                                  std::to_string(efg / tang));
 }
 
-TEST(Tang, EfgFollowsTangAtTheCjSpeed2374) { expect_efg_follows_tang(0.25, 2374, 0.1, 100e-6); }
+TEST(Tang, EfgFollowsTangAtTheCjSpeed2374) {
+  expect_efg_follows_tang(0.25, 2374, 0.1, 100e-6);
+}
 // 1.5 and 0.73 times the flexural critical speed.
-TEST(Tang, EfgFollowsTangAbove1200) { expect_efg_follows_tang(0.2, 1200, 0.1, 0.1 / 1200 + 40e-6); }
-TEST(Tang, EfgFollowsTangBelow600) { expect_efg_follows_tang(0.15, 600, 0.075, 0.075 / 600 + 40e-6); }
+TEST(Tang, EfgFollowsTangAbove1200) {
+  expect_efg_follows_tang(0.2, 1200, 0.1, 0.1 / 1200 + 40e-6);
+}
+TEST(Tang, EfgFollowsTangBelow600) {
+  expect_efg_follows_tang(0.15, 600, 0.075, 0.075 / 600 + 40e-6);
+}

@@ -112,6 +112,10 @@ struct Case {
     FractureStress stress;
     double threshold_factor;
     double critical_plastic_strain;
+    // Relative half-width of the uniform scatter of each wall point's threshold, and its seed
+    // (fracture/strength.hpp); 0: every point has the nominal threshold.
+    double threshold_scatter;
+    std::int64_t threshold_seed;
     double energy_J_m2;  // G_c of the cohesive law; 0: links break at once (the paper)
     CorrectedForces corrected_forces;
     // Erosion: a particle whose material has certainly failed carries no stress and is cut loose (Solid).

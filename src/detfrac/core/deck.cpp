@@ -375,6 +375,17 @@ std::vector<KeySpec> build_schema() {
            "Critical equivalent plastic strain of `criterion = \"plastic_strain\"` (6061-T6 elongation "
            "10-12 %; methods.md §2.7).",
            [](Case& c, double v) { c.fracture.critical_plastic_strain = v; }));
+  s.push_back(real(
+      "fracture.threshold_scatter", "0.0", closed(0.0, 0.5),
+      "Relative half-width s of a random scatter of the threshold (of `threshold_factor` or of "
+      "`critical_plastic_strain`): each point's threshold is the nominal one times a factor uniform on "
+      "[1 - s, 1 + s], fixed for the run. The point is the wall column (`stress = \"through_thickness\"`) "
+      "or the particle. 0: one threshold everywhere (the paper). Breaks the lattice's preference for crack "
+      "paths along its rows and diagonals (methods.md §5 (iii)).",
+      [](Case& c, double v) { c.fracture.threshold_scatter = v; }));
+  s.push_back(integer("fracture.threshold_seed", "1", closed(0, 9.0e15),
+                      "Seed of the threshold scatter; runs that differ only in it are an ensemble.",
+                      [](Case& c, std::int64_t v) { c.fracture.threshold_seed = v; }));
   s.push_back(quantity(
       "fracture.energy", energy_per_area(), "\"0 J/m^2\"", non_negative(),
       "Fracture energy G_c of an extrinsic linear cohesive law on each crack disc (Camacho & Ortiz 1996): "

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "detfrac/core/errors.hpp"
+#include "detfrac/fracture/strength.hpp"
 #include "detfrac/material/from_case.hpp"
 
 namespace detfrac::solid {
@@ -467,8 +468,22 @@ void Solid::attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZo
   }
   measure_.assign(x_.size(), -std::numeric_limits<double>::infinity());
   over_since_s_.assign(x_.size(), std::numeric_limits<double>::infinity());
-  // The plastic-strain criterion needs no stress screen: ε̄ is read directly.
-  screen_Pa_ = breaker && criterion == FractureCriterion::max_principal ? threshold_Pa : -1;
+  // A column's members share its strength when the criterion reads the column's average (the wall point
+  // is the column), else each particle has its own.
+  const double scatter = case_.fracture.threshold_scatter;
+  strength_.clear();
+  if (breaker && scatter > 0) {
+    const auto seed = static_cast<std::uint64_t>(case_.fracture.threshold_seed);
+    const bool by_column = case_.fracture.stress == FractureStress::through_thickness;
+    strength_.resize(x_.size());
+    for (std::size_t i = 0; i < x_.size(); ++i)
+      strength_[i] = fracture::strength_factor(
+          seed, by_column ? static_cast<std::uint64_t>(column_of_[i]) : static_cast<std::uint64_t>(i),
+          scatter);
+  }
+  // The plastic-strain criterion needs no stress screen: ε̄ is read directly. The screen is a bound, so it
+  // uses the weakest point's threshold.
+  screen_Pa_ = breaker && criterion == FractureCriterion::max_principal ? threshold_Pa * (1 - scatter) : -1;
   if (breaker) breaker->set_disc_radius(kDiscRadiusSpacings * spacing_m_);
   // Rayleigh wave speed (Viktorov's approximation c_R ≈ c_s (0.862 + 1.14ν)/(1 + ν)).
   const double nu = case_.material.poisson_ratio;
@@ -643,15 +658,17 @@ void Solid::handle_fracture(PhaseTimers& timers) {
       constexpr double never = std::numeric_limits<double>::infinity();
       const bool screened =
           averaged ? column_screen_[static_cast<std::size_t>(column_of_[i])] != 0 : screen_[i] != 0;
+      const double strength = strength_.empty() ? 1.0 : strength_[i];
       if ((criterion_ == FractureCriterion::max_principal && !screened) ||
-          (criterion_ == FractureCriterion::plastic_strain && plastic_strain(i) < critical_plastic_strain_)) {
+          (criterion_ == FractureCriterion::plastic_strain &&
+           plastic_strain(i) < critical_plastic_strain_ * strength)) {
         over_since_s_[i] = never;
         continue;
       }
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
       eig.computeDirect(criterion_stress(i));
       const double s1 = eig.eigenvalues()(2);
-      if (criterion_ == FractureCriterion::max_principal && s1 < fracture_threshold_Pa_) {
+      if (criterion_ == FractureCriterion::max_principal && s1 < fracture_threshold_Pa_ * strength) {
         over_since_s_[i] = never;
         continue;
       }
@@ -670,7 +687,10 @@ void Solid::handle_fracture(PhaseTimers& timers) {
         if (local[a] < 0) normal_ref = -normal_ref;
       }
       if (!may_crack(i, normal_ref)) continue;
-      const double measure = criterion_ == FractureCriterion::max_principal ? s1 : plastic_strain(i);
+      // Relative to the point's own threshold, so that of two neighbours the one further past its strength
+      // cracks first (dividing by exactly 1 without scatter changes nothing).
+      const double measure =
+          (criterion_ == FractureCriterion::max_principal ? s1 : plastic_strain(i)) / strength;
       candidates_.push_back({i, measure, normal_ref});
       measure_[i] = measure;
     }

@@ -252,6 +252,9 @@ class Solid {
   double h_r_m_ = 0, h_theta_m_ = 0, h_z_m_ = 0;  // lattice spacings (mean radius for θ)
   FractureCriterion criterion_ = FractureCriterion::max_principal;
   double fracture_threshold_Pa_ = 0, critical_plastic_strain_ = 0;
+  // Each particle's threshold factor (fracture/strength.hpp): its thresholds are the two above times it.
+  // Empty without scatter.
+  std::vector<double> strength_;
   double screen_Pa_ = -1;  // < 0: no screening in the kinematics loop
   double rayleigh_m_s_ = 0, dilatational_m_s_ = 0, spacing_m_ = 0;
   std::vector<std::uint8_t> screen_;  // per particle: the criterion may hold (2: cut loose in the next step)
