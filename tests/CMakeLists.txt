@@ -49,7 +49,7 @@ add_test(NAME paraview_reads_output
 set_tests_properties(paraview_reads_output PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
 # Regression (issue 7): a coarse, short Chao run through the command line, its crack numbers against the
-# reviewed values of tests/regression/check_chao.py. About 9 min on 2 cores, 15 min on one (`make test` runs
+# reviewed values of tests/regression/check_chao.py. About 13 min on one core (765 s; `make test` runs
 # it beside the verification tests on one OpenMP thread: the thread count does not change its numbers).
 add_test(NAME chao_regression
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/chao_regression.sh $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})

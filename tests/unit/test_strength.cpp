@@ -29,7 +29,7 @@ TEST(Strength, FactorsAreUniformOnTheirInterval) {
   // [1 − s, 1 + s), a flat histogram, and no correlation between neighbouring keys. The sequence is fixed,
   // so these are deterministic; the limits are five standard errors of a truly uniform sample (the mean's
   // s/√(3N), the variance's s²·√(4/(45N)), the lag-one correlation's 1/√N) and the chi-square quantile
-  // 1 − 1e-6 of 63 degrees of freedom (≈ 122).
+  // 1 − 1e-5 of 63 degrees of freedom (≈ 123, Wilson–Hilferty).
   constexpr double s = 0.2;
   constexpr int N = 1 << 17, bins = 64;
   std::vector<double> f(N);
@@ -51,7 +51,7 @@ TEST(Strength, FactorsAreUniformOnTheirInterval) {
   double chi2 = 0;
   const double expected = double(N) / bins;
   for (int b = 0; b < bins; ++b) chi2 += (hist[b] - expected) * (hist[b] - expected) / expected;
-  EXPECT_LT(chi2, 122.0);
+  EXPECT_LT(chi2, 123.0);
   std::printf(
       "uniform factors, s = %.1f, N = %d: mean - 1 = %.2e, var/(s^2/3) = %.5f, lag-1 corr = %.2e, "
       "chi2(63) = %.1f\n",
