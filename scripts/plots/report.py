@@ -6,6 +6,9 @@ Writes into OUT_DIR:
   probes.png          every probe against time (strains, displacements, pressure on separate axes);
   energy.png          kinetic, stored and external work, and the energy balance error;
   unrolled_stress.png effective stress on the outer layer, unrolled (z against arc length), at four times;
+  venting.png         (load.venting = "coupled") the open area, the gas vented and the notch pressure against
+                      the rigid-tube run's;
+  gas_live.png        (load.venting = "coupled") the live gas's wall load on the z-t plane of the specimen;
 and, through fracture.py (see there), when their inputs exist:
   crack_map.png       broken links unrolled (angle from the notch against z), coloured by breaking time;
   crack_growth.png    axial and circumferential extent of each crack against time, with the Rayleigh slope;
@@ -241,10 +244,42 @@ def venting_picture(out):
     return out / "venting.png"
 
 
+def live_gas_picture(out):
+    """load.venting = "coupled": the live gas's wall load p - p0 on the z-t plane of the specimen
+    (gas_live_pressure.csv), with the notch marked; the rigid run's gas_xt.png cannot show venting."""
+    path = out / "gas_live_pressure.csv"
+    if not path.exists():
+        return None
+    with open(path) as f:
+        z = np.array([float(v) for v in f.readline().strip().split(",")[1:]])
+    d = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if d.shape[0] < 2:
+        return None
+    summary = json.loads((out / "summary.json").read_text())
+    resolved = (out / "resolved.toml").read_text() if (out / "resolved.toml").exists() else ""
+    fig, ax = plt.subplots(figsize=(8, 5))
+    m = ax.pcolormesh(1e3 * z, 1e3 * d[:, 0], 1e-6 * d[:, 1:], shading="auto", cmap="inferno")
+    fig.colorbar(m, ax=ax, label="wall load p - p0 (MPa)")
+    zc, ln = deck_value(resolved, "notch", "z_center"), deck_value(resolved, "notch", "length")
+    if isinstance(zc, float) and isinstance(ln, float):
+        for zz in (zc - 0.5 * ln, zc + 0.5 * ln):
+            ax.axvline(1e3 * zz, color="c", lw=0.8, ls="--")
+        ax.text(1e3 * zc, 1e3 * d[-1, 0], "notch", color="c", ha="center", va="top", fontsize=8)
+    ax.set_xlabel("z along the specimen (mm)")
+    ax.set_ylabel("time (ms)")
+    ax.set_title(f"{summary['case']}: the live gas with venting (C_d = {summary['venting']['discharge_coefficient']})",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "gas_live.png", dpi=120)
+    plt.close(fig)
+    return out / "gas_live.png"
+
+
 def main():
     out = Path(sys.argv[1])
     made = []
-    for picture in (lattice_picture, probes_picture, energy_picture, unrolled_stress_picture, venting_picture):
+    for picture in (lattice_picture, probes_picture, energy_picture, unrolled_stress_picture, venting_picture,
+                    live_gas_picture):
         try:
             made.append(picture(out))
         except Exception as e:  # noqa: BLE001 — one broken picture must not cost the others

@@ -7,8 +7,11 @@
 #    the table's to 1 % over 15-40 µs, after the front (12.5 µs) has passed (they differ only in where each
 #    samples the same solution in time, and in the gas step cut to land on the arrival);
 #  * once open, gas leaves: vented mass > 0, and at 80 µs the notch pressure is below the rigid run's;
-#  * restart identity: a run to 60 µs continued with --restart to 80 µs gives history.csv, probes.csv and
-#    gas_vent.csv equal, bit for bit, to the run in one go (the gas state is in the checkpoint).
+#  * gas_live_pressure.csv (the live load along the specimen every 2 µs) covers the specimen, has a row every
+#    2 µs and, with nothing open, equals the rigid run at the notch to 1 %;
+#  * restart identity: a run to 60 µs continued with --restart to 80 µs gives history.csv, probes.csv,
+#    gas_vent.csv and gas_live_pressure.csv equal, bit for bit, to the run in one go (the gas state is in the
+#    checkpoint).
 # Usage: test_coupled.sh <detfrac binary> <source dir>
 set -u
 bin=$1; src=$2
@@ -52,6 +55,29 @@ worst = max(abs(float(r["p_notch"]) - rigid(float(r["time_s"]))) / rigid(float(r
             for r in closed if 15e-6 <= float(r["time_s"]))
 say(worst < 0.01, f"with nothing open the coupled load is the rigid run's (largest difference {100 * worst:.3f} %)")
 say(json.load(open(f"{intact}/summary.json"))["venting"]["vented_mass_kg"] == 0, "and nothing vents")
+# gas_live_pressure.csv: the live load along the specimen every 2 us; with nothing open, the rigid run's too.
+live = list(csv.reader(open(f"{intact}/gas_live_pressure.csv")))
+zs = [float(v) for v in live[0][1:]]
+k = min(range(len(zs)), key=lambda j: abs(zs[j] - z))
+rows_live = [(float(r[0]), float(r[k + 1])) for r in live[1:]]
+steps = [b[0] - a[0] for a, b in zip(rows_live, rows_live[1:])]
+dt = json.load(open(f"{intact}/summary.json"))["dt_s"]  # a row is the first solid step at or after its mark
+zt = sorted(table)
+def rigid_at(zq, t):  # the table linear in z between its stations, each linear in t
+    i = max(j for j in range(len(zt) - 1) if zt[j] <= zq)
+    f = (zq - zt[i]) / (zt[i + 1] - zt[i])
+    def at(zz):
+        j = max(q for q in range(len(ts) - 1) if ts[q] <= t)
+        g = (t - ts[j]) / (ts[j + 1] - ts[j])
+        return (1 - g) * table[zz][j] + g * table[zz][j + 1]
+    return (1 - f) * at(zt[i]) + f * at(zt[i + 1])
+say(abs(zs[0] - 0.5 * (zs[1] - zs[0])) < 1e-9 and abs(zs[-1] + 0.5 * (zs[1] - zs[0]) - 0.060) < 1e-6,
+    f"the live table's stations cover the 60 mm specimen ({len(zs)} bins)")
+say(len(rows_live) > 10 and max(abs(d - 2e-6) for d in steps) <= dt * 1.001,
+    f"a row every 2 us, to a solid step ({len(rows_live)} rows, {1e6 * min(steps):.3f}-{1e6 * max(steps):.3f} us)")
+worst_live = max(abs(p - rigid_at(zs[k], t)) / rigid_at(zs[k], t) for t, p in rows_live if 15e-6 <= t)
+say(worst_live < 0.01, f"and with nothing open it is the rigid run at z = {1e3 * zs[k]:.1f} mm "
+    f"(largest difference {100 * worst_live:.3f} %)")
 m = s["venting"]["vented_mass_kg"]
 say(m > 0, f"gas vents through the cracks ({1e6 * m:.3f} mg by 80 us)")
 last = probe[-1]
@@ -62,7 +88,7 @@ PY
 
 run --out split --set 'time.end="60 us"'; check '[ $? -eq 0 ]' "first leg to 60 us"
 run --out split --set 'time.end="80 us"' --restart; check '[ $? -eq 0 ] && grep -q "restart from" log.txt' "--restart to 80 us"
-for f in history.csv probes.csv gas_vent.csv; do
+for f in history.csv probes.csv gas_vent.csv gas_live_pressure.csv; do
   check "cmp -s whole/$f split/$f" "$f of the continued run equals the run in one go"
 done
 exit $fail

@@ -587,6 +587,21 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   history.reserve(static_cast<std::size_t>(total_steps) + 2);
   probe_table.reserve(static_cast<std::size_t>(total_steps) + 2);
   if (coupled) vent_table.reserve(static_cast<std::size_t>(total_steps) + 2);
+  // venting = coupled: the live gas's wall load p - p0 along the specimen every kLiveInterval_s
+  // (gas_live_pressure.csv): the rigid run's gas_*.csv cannot show what venting did to the gas.
+  constexpr double kLiveInterval_s = 2e-6;
+  std::vector<std::string> live_cols{"time_s"};
+  std::vector<double> live_z_m;
+  if (coupled) {
+    for (std::size_t k = 0; k < coupled->bins(); ++k) {
+      live_z_m.push_back((static_cast<double>(k) + 0.5) * coupled->bin_m());
+      live_cols.push_back(fmt::format("{:.6g}", live_z_m.back()));
+    }
+  }
+  io::CsvTable live_table(live_cols);
+  if (coupled) live_table.reserve(static_cast<std::size_t>(c.time.end_s / kLiveInterval_s) + 2);
+  double next_live_s = 0;
+  std::vector<double> live_row;
   std::vector<double> peak(probes.size(), -std::numeric_limits<double>::infinity());
   std::vector<double> peak_time(probes.size(), 0.0);
   double imbalance_max_J = 0;                   // energy_error_max = this / the largest energy of the run
@@ -622,9 +637,16 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
       }
     }
     probe_table.add_row(row);
-    if (coupled)
+    if (coupled) {
       vent_table.add_row(
           {sol.time_s(), coupled->open_area_m2(), coupled->vented_mass_kg(), coupled->gas_mass_kg()});
+      if (sol.time_s() >= next_live_s - 1e-15) {
+        live_row.assign(1, sol.time_s());
+        for (double z : live_z_m) live_row.push_back(coupled->pressure_Pa(z, sol.time_s()));
+        live_table.add_row(live_row);
+        next_live_s += kLiveInterval_s;
+      }
+    }
   };
   int frame = 0;
   auto snapshot = [&]() {
@@ -655,6 +677,11 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     }
     probe_table.set_data(a.get<double>("run.probes", probe_table.columns().size()));
     if (coupled) vent_table.set_data(a.get<double>("run.vent", vent_table.columns().size()));
+    // Checkpoints before session 15 have no live table: it starts at the restart.
+    if (coupled && a.has("run.gas_live") && a.columns("run.gas_live") == live_table.columns().size()) {
+      live_table.set_data(a.get<double>("run.gas_live", live_table.columns().size()));
+      next_live_s = a.get_scalar("run.gas_live_next_s");
+    }
     peak = a.get<double>("run.peak", 1, probes.size());
     peak_time = a.get<double>("run.peak_time", 1, probes.size());
     const auto& sc = a.get<double>("run.scalars", 1, 3);
@@ -699,6 +726,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     a.put("run.probes", probe_table.data(), probe_table.columns().size());
     if (coupled) {
       a.put("run.vent", vent_table.data(), vent_table.columns().size());
+      a.put("run.gas_live", live_table.data(), live_table.columns().size());
+      a.put_scalar("run.gas_live_next_s", next_live_s);
       coupled->save_state(a);
     }
     a.put("run.peak", peak);
@@ -777,7 +806,10 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   if (failure.empty()) write_checkpoint();
   history.write(opt.out_dir / "history.csv");
   probe_table.write(opt.out_dir / "probes.csv");
-  if (coupled) vent_table.write(opt.out_dir / "gas_vent.csv");
+  if (coupled) {
+    vent_table.write(opt.out_dir / "gas_vent.csv");
+    live_table.write(opt.out_dir / "gas_live_pressure.csv");
+  }
   if (fracture.breaker) write_crack_map(*fracture.breaker, opt.out_dir / "crack_map.csv");
 
   const double energy_error_max = sol.energies().scale_J > 0 ? imbalance_max_J / sol.energies().scale_J : 0.0;
