@@ -2,7 +2,8 @@
 # test_restart.sh — checkpoint/restart (io/checkpoint.*, `detfrac run --restart`) against an exact identity:
 # a run stopped and continued gives the same numbers, bit for bit, as the same run made in one go. The case
 # is a small notched tube of thermo-viscoplastic Al under a static pressure that cracks it from 57 µs, with
-# cohesive ties and mass scaling, so the checkpoint carries every kind of state (material, links, rebuilt
+# cohesive ties, mass scaling and a scattered threshold (fracture.threshold_scatter 0.1: the strengths are
+# a hash, not a state, and must come back the same), so the checkpoint carries every kind of state (material, links, rebuilt
 # shape functions, ties, added mass). Checked:
 #  * venting on (load.venting, vent times rebuilt on restart from the separated links);
 #  * a run to 59 µs (after the first breaks), continued with --restart to 70 µs: history.csv (every step's
@@ -22,7 +23,8 @@ case_toml="$src/cases/chao_2in.toml"
 S=(--threads 1 --set 'tube.length="60 mm"' --set 'notch.z_center="30 mm"' --set 'notch.length="25.4 mm"'
    --set 'particles.spacing="2 mm"' --set 'load.source="static"' --set 'load.pressure="5 MPa"'
    --set 'load.ramp="50 us"' --set fracture.threshold_factor=1 --set 'probe=[]' --set 'output.interval="10 us"'
-   --set 'load.venting="exponential"' --set 'load.venting_time="20 us"' --set 'load.venting_distance="10 mm"')
+   --set 'load.venting="exponential"' --set 'load.venting_time="20 us"' --set 'load.venting_distance="10 mm"'
+   --set fracture.threshold_scatter=0.1)
 run() { "$bin" run "$case_toml" "${S[@]}" "$@" >log.txt 2>&1; }
 check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; cat log.txt; fail=1; fi; }
 
