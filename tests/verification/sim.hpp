@@ -37,7 +37,7 @@ struct Sim {
     fracture = run::attach_fracture(deck.value, setup, *solid);
     breaker = fracture.breaker.get();
     dt_crit = solid->critical_time_step();
-    solid->set_time_step(deck.value.time.safety * dt_crit);
+    solid->set_time_step(deck.value.time.safety * dt_crit, dt_crit);
   }
   const Case& c() const { return deck.value; }
   // Steps to time.end, calling `sample(t, probe values)` after every step.

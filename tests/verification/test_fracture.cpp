@@ -528,35 +528,44 @@ TEST(Fracture, ParticleLeftWithoutBasisIsCutLoose) {
 // 1.5 only, the step the solver then takes stays stable (critical step above it, within the
 // 5 % of the power iteration's convergence), and the mass added is a fraction of the mass of the particles
 // that lost links, smaller the more the step may shrink.
+namespace {
+struct CrackOutcome {
+  double critical_ratio, step_ratio, added_kg, damaged_kg;
+};
+
+// The stretched tube with two tilted ring cracks through the lattice row of its mid-wall particle and the
+// next, over a quarter of the circumference, every layer: the row between them is a sliver. Returns the
+// critical step after the rebuild over the intact one (power iteration both), the step taken over the
+// intact one, the mass added and the mass of the particles that lost links.
+CrackOutcome after_sliver_crack(const std::vector<std::string>& extra_sets) {
+  std::vector<std::string> sets = kStretchedTube;
+  sets.insert(sets.end(), extra_sets.begin(), extra_sets.end());
+  Sim sim(sets);
+  stretch_axially(sim);
+  const double intact = sim.solid->critical_time_step();
+  const double dt_base = sim.solid->time_step_s();
+  const auto& X = sim.setup.tube.position_m;
+  const std::size_t K = mid_wall_particle(X);
+  const auto& tube = sim.setup.tube;
+  const Eigen::Vector3d normal = Eigen::Vector3d(0.0, 0.3, 1.0).normalized();
+  for (std::size_t i = 0; i < X.size(); ++i)
+    if ((tube.i_z[i] == tube.i_z[K] || tube.i_z[i] == tube.i_z[K] + 1) &&
+        std::abs(std::atan2(X[i].y(), X[i].x())) < std::numbers::pi / 4)
+      sim.breaker->crack(i, normal, 0.0);
+  sim.solid->step(sim.timers);  // rebuilds the rows
+  double damaged_kg = 0;
+  for (std::size_t i = 0; i < X.size(); ++i)
+    if (sim.breaker->damage(i) > 0) damaged_kg += sim.c().material.density_kg_m3 * tube.volume_m3[i];
+  return CrackOutcome{sim.solid->critical_time_step() / intact, sim.solid->time_step_s() / dt_base,
+                      sim.solid->added_mass_kg(), damaged_kg};
+}
+}  // namespace
+
 TEST(Fracture, MassScalingKeepsTheStepStableAfterCracking) {
-  struct Outcome {
-    double critical_ratio, step_ratio, added_kg, damaged_kg;
-  };
   auto after_crack = [](const char* max_reduction) {
-    std::vector<std::string> sets = kStretchedTube;
-    sets.push_back(std::string("time.max_step_reduction=") + max_reduction);
-    Sim sim(sets);
-    stretch_axially(sim);
-    const double intact = sim.solid->critical_time_step();
-    const double dt_base = sim.solid->time_step_s();
-    const auto& X = sim.setup.tube.position_m;
-    const std::size_t K = mid_wall_particle(X);
-    const auto& tube = sim.setup.tube;
-    // Two tilted ring cracks through K's lattice row and the next, over a quarter of the circumference,
-    // every layer: the row between them is a sliver.
-    const Eigen::Vector3d normal = Eigen::Vector3d(0.0, 0.3, 1.0).normalized();
-    for (std::size_t i = 0; i < X.size(); ++i)
-      if ((tube.i_z[i] == tube.i_z[K] || tube.i_z[i] == tube.i_z[K] + 1) &&
-          std::abs(std::atan2(X[i].y(), X[i].x())) < std::numbers::pi / 4)
-        sim.breaker->crack(i, normal, 0.0);
-    sim.solid->step(sim.timers);  // rebuilds the rows
-    double damaged_kg = 0;
-    for (std::size_t i = 0; i < X.size(); ++i)
-      if (sim.breaker->damage(i) > 0) damaged_kg += sim.c().material.density_kg_m3 * tube.volume_m3[i];
-    return Outcome{sim.solid->critical_time_step() / intact, sim.solid->time_step_s() / dt_base,
-                   sim.solid->added_mass_kg(), damaged_kg};
+    return after_sliver_crack({std::string("time.max_step_reduction=") + max_reduction});
   };
-  const Outcome free = after_crack("1e9"), held = after_crack("1"), part = after_crack("1.5");
+  const CrackOutcome free = after_crack("1e9"), held = after_crack("1"), part = after_crack("1.5");
   EXPECT_LT(free.critical_ratio, 0.8) << "premise: the cracks stiffen the particles beside them";
   EXPECT_EQ(held.step_ratio, 1.0);
   EXPECT_GT(held.critical_ratio, 0.95)
@@ -574,6 +583,36 @@ TEST(Fracture, MassScalingKeepsTheStepStableAfterCracking) {
       "%.3f with the step shortened by 1.5 (added %.3g %%)\n",
       free.critical_ratio, free.step_ratio, held.critical_ratio, 100 * held.added_kg / held.damaged_kg,
       part.critical_ratio, 100 * part.added_kg / part.damaged_kg);
+}
+
+// time.mass_scaling_bound = "step": a particle is held to the larger of its own intact Gershgorin bound
+// G0/m0 and the intact tube's ω²_max (power iteration) rather than to its own bound alone. On a jittered
+// lattice the intact bounds spread widely (most particles sit far below ω²_max), so `own` gives mass to
+// particles whose stiffening the step still allows. Both bounds must keep the held step stable after the
+// sliver cracks, measured by power iteration, an estimate independent of the Gershgorin bounds both rules
+// use; `step` can only add less mass than `own` (its bound is never lower), and on the jittered lattice
+// it must add markedly less, or the option would have no reason to exist.
+TEST(Fracture, MassScalingToTheStepBoundIsStableWithLessMass) {
+  for (const char* jitter : {"0", "0.15"}) {
+    const std::string j = std::string("particles.jitter=") + jitter;
+    const CrackOutcome own = after_sliver_crack({j, "time.mass_scaling_bound=\"own\""});
+    const CrackOutcome step = after_sliver_crack({j, "time.mass_scaling_bound=\"step\""});
+    SCOPED_TRACE(j);
+    EXPECT_GT(own.critical_ratio, 0.95) << "own bound: the cracked tube is stiffer than the step allows";
+    EXPECT_GT(step.critical_ratio, 0.95) << "step bound: the cracked tube is stiffer than the step allows";
+    EXPECT_EQ(step.step_ratio, 1.0);
+    EXPECT_GT(own.added_kg, 0.0) << "premise: the sliver needs mass";
+    EXPECT_LE(step.added_kg, own.added_kg);
+    if (std::string(jitter) != "0") {
+      EXPECT_LT(step.added_kg, 0.8 * own.added_kg)
+          << "the step bound saved little mass on a jittered lattice";
+    }
+    std::printf(
+        "jitter %s: critical step after the sliver cracks / intact %.3f (own bound) %.3f (step bound); added "
+        "mass %.3g %% and %.3g %% of the particles that lost links\n",
+        jitter, own.critical_ratio, step.critical_ratio, 100 * own.added_kg / own.damaged_kg,
+        100 * step.added_kg / step.damaged_kg);
+  }
 }
 
 // Erosion (fracture.erosion): a particle whose material has certainly failed carries no stress from the step

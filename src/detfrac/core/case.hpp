@@ -22,6 +22,8 @@ enum class FractureStress { particle, through_thickness };
 // The stress a rebuilt (continuity-corrected) row gathers into nodal forces, F = F_kin Fc: P itself
 // (kinematic; the forces then do P : dF_kin, not the material's P : dF) or P Fcᵀ, work-conjugate to F_kin.
 enum class CorrectedForces { kinematic, conjugate };
+// What a particle's stiffness-to-mass bound is held to by the selective mass scaling (Solid::scale_masses).
+enum class MassScalingBound { own, step };
 enum class GasSolver { particles, finite_volume };
 enum class Reaction { cv_burn, arrhenius };
 enum class ProbeQuantity {
@@ -104,6 +106,7 @@ struct Case {
   struct {
     double end_s, safety, damping_1_s;
     double max_step_reduction;  // after fracture; beyond it, selective mass scaling (Solid)
+    MassScalingBound mass_scaling_bound;
   } time{};
 
   struct {

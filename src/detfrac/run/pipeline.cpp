@@ -550,7 +550,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     dt_crit = sol.critical_time_step();
   }
   const double dt = c.time.safety * dt_crit;
-  sol.set_time_step(dt);
+  sol.set_time_step(dt, dt_crit);
   if (restart) {
     if (coupled) coupled->restore_state(*restart);
     if (fracture.breaker) fracture.breaker->restore_state(*restart);

@@ -66,8 +66,12 @@ class Solid {
   // Largest ω² of M⁻¹K at the current state by power iteration (matrix-free, finite-differenced internal
   // force), over the free degrees of freedom. Returns the critical step 2/ω_max.
   double critical_time_step(int max_iterations = 300);
-  // The step of the intact body; fracture may shorten it (LinkBreaker::gradient_growth).
-  void set_time_step(double dt_s) { dt_ = dt_base_ = dt_s; }
+  // The step of the intact body; fracture may shorten it (LinkBreaker::gradient_growth). The critical step
+  // it was taken from, when known, sets ω²_max of the intact tube for `time.mass_scaling_bound = "step"`.
+  void set_time_step(double dt_s, double critical_dt_s = 0) {
+    dt_ = dt_base_ = dt_s;
+    omega2_max_1_s2_ = critical_dt_s > 0 ? 4 / (critical_dt_s * critical_dt_s) : 0;
+  }
 
   // One central-difference step t -> t + dt. Throws NumericalError on a blow-up (state left at the
   // last good step, see last_good()).
@@ -154,8 +158,9 @@ class Solid {
   // C = λ + 2μ, c the stabilisation modulus, s_I = |Fc_I|² the stiffening of a corrected row. A rebuilt
   // row's one-sided functions are steeper and G_J grows. With the step at dt_base/s, J is stable while
   // G_J/G0_J ≤ s²; beyond it J gets the mass m0_J G_J / (G0_J s²) (never less than it has), which keeps its
-  // bound at what the step allows. Momentum is kept (v ← v m_old/m_new); the kinetic energy that removes is
-  // booked in Energies::mass_scaling_J.
+  // bound at what the step allows. With time.mass_scaling_bound = "step", G0_J/m0_J is replaced by
+  // max(G0_J/m0_J, ω²_max of the intact tube) (docs/theory.md §6). Momentum is kept (v ← v m_old/m_new);
+  // the kinetic energy that removes is booked in Energies::mass_scaling_J.
   void scale_masses(const std::vector<std::size_t>& rows, double step_reduction);
   double gershgorin_row(std::size_t J) const;  // G_J from the current table and row sums
   void row_sums(std::size_t I);                // Σ_K |∇N_K(X_I)| and Σ_K |δ_IK − N_K(X_I)| of row I
@@ -297,6 +302,7 @@ class Solid {
   bool forces_current_ = false;
 
   double t_ = 0, dt_ = 0, dt_base_ = 0;
+  double omega2_max_1_s2_ = 0;  // intact tube's largest ω² of M⁻¹K (set_time_step)
   std::int64_t steps_ = 0;
   Energies energy_;
 
