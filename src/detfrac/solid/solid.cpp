@@ -555,10 +555,12 @@ void Solid::scale_masses(const std::vector<std::size_t>& rows, double step_reduc
       // The bound J is held to. Its own intact G0/m0 is safe but, where the intact bounds spread (a
       // jittered lattice: from 0.27 to 2.6 times omega_max^2 on the 1 in), it gives mass to particles whose
       // intact frequency was far below what the step allows; `step` lets those stiffen up to omega_max^2.
-      double bound_1_s2 = gersh0_[J] / mass0_[J];
-      if (case_.time.mass_scaling_bound == MassScalingBound::step)
-        bound_1_s2 = std::max(bound_1_s2, omega2_max_1_s2_);
-      const double m_new = gershgorin_row(J) / (bound_1_s2 * allowed);
+      // (The own bound keeps the operation order of the code before the option: a run made with it stays
+      // bit-identical, and the chaotic Chao runs stay reproducible.)
+      const bool to_step = case_.time.mass_scaling_bound == MassScalingBound::step &&
+                           omega2_max_1_s2_ * mass0_[J] > gersh0_[J];
+      const double m_new = to_step ? gershgorin_row(J) / (omega2_max_1_s2_ * allowed)
+                                   : mass0_[J] * gershgorin_row(J) / (gersh0_[J] * allowed);
       if (!(m_new > mass_[J])) continue;
       const double m_old = mass_[J];
       if (m_old == mass0_[J]) ++mass_scaled_;
