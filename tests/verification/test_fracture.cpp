@@ -519,15 +519,6 @@ TEST(Fracture, ParticleLeftWithoutBasisIsCutLoose) {
               br.damage(K));
 }
 
-// Selective mass scaling (time.max_step_reduction): cracks leave the particles beside them with steeper,
-// one-sided shape functions, which raises ω_max of M⁻¹K; worst is a one-spacing sliver between two parallel
-// cracks, as the Chao runs make where cracks branch. Measured by power iteration (Solid::critical_time_step,
-// an estimate independent of the Gershgorin bounds the scaling uses): without mass scaling the critical step
-// of the cracked tube falls well below the intact one (and the step the solver takes, shortened by the
-// largest gradient growth, is below it); with the step held at the intact one (reduction 1) or shortened by
-// 1.5 only, the step the solver then takes stays stable (critical step above it, within the
-// 5 % of the power iteration's convergence), and the mass added is a fraction of the mass of the particles
-// that lost links, smaller the more the step may shrink.
 namespace {
 struct CrackOutcome {
   double critical_ratio, step_ratio, added_kg, damaged_kg;
@@ -561,6 +552,15 @@ CrackOutcome after_sliver_crack(const std::vector<std::string>& extra_sets) {
 }
 }  // namespace
 
+// Selective mass scaling (time.max_step_reduction): cracks leave the particles beside them with steeper,
+// one-sided shape functions, which raises ω_max of M⁻¹K; worst is a one-spacing sliver between two parallel
+// cracks, as the Chao runs make where cracks branch. Measured by power iteration (Solid::critical_time_step,
+// an estimate independent of the Gershgorin bounds the scaling uses): without mass scaling the critical step
+// of the cracked tube falls well below the intact one (and the step the solver takes, shortened by the
+// largest gradient growth, is below it); with the step held at the intact one (reduction 1) or shortened by
+// 1.5 only, the step the solver then takes stays stable (critical step above it, within the
+// 5 % of the power iteration's convergence), and the mass added is a fraction of the mass of the particles
+// that lost links, smaller the more the step may shrink.
 TEST(Fracture, MassScalingKeepsTheStepStableAfterCracking) {
   auto after_crack = [](const char* max_reduction) {
     return after_sliver_crack({std::string("time.max_step_reduction=") + max_reduction});
