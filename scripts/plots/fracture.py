@@ -584,7 +584,7 @@ def tube_3d_picture(out, info=None, backend="auto"):
         t_break = None
     picks = _pick_snapshots(series, t_break)
     toward, up, right = _view_frame(info["th0_deg"])
-    frames, times = [], []
+    frames, times, attached = [], [], []
     for t, f in picks:
         snap = read_vtu(f)
         p = snap["points"].astype(np.float64)
@@ -595,9 +595,18 @@ def tube_3d_picture(out, info=None, backend="auto"):
             raise ValueError(f"{f}: neither effective_stress nor stress among the point fields")
         frames.append((p[sel], 1e-6 * es[sel]))
         times.append(t if snap["time"] is None else snap["time"])
+        # The window is fitted to the wall still attached (damage < 1, not eroded): a few cut-loose fragments
+        # flung a metre off the axis would otherwise shrink the tube to a strip (late Chao runs). They are
+        # still drawn where they fall inside the window.
+        keep = np.ones(len(p), bool)
+        if "damage" in snap["fields"]:
+            keep &= np.ravel(snap["fields"]["damage"]) < 1.0
+        if "eroded" in snap["fields"]:
+            keep &= np.ravel(snap["fields"]["eroded"]) == 0
+        attached.append(p[sel & keep] if (sel & keep).any() else p[sel])
     vmax = max(float(np.percentile(v, 99.5)) for _, v in frames if len(v)) if any(len(v) for _, v in frames) else 1.0
     vmin = 0.0
-    allp = np.vstack([p for p, _ in frames])
+    allp = np.vstack(attached)
     hx, vy = allp @ right, allp @ up
     pad = 0.04 * (hx.max() - hx.min())
     h0, h1, v0, v1 = hx.min() - pad, hx.max() + pad, vy.min() - pad, vy.max() + pad
