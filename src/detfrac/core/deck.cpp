@@ -354,13 +354,14 @@ std::vector<KeySpec> build_schema() {
       "throughout; 1e9: no mass scaling (the step shrinks by the largest growth).",
       [](Case& c, double v) { c.time.max_step_reduction = v; }));
   s.push_back(enumeration(
-      "time.mass_scaling_bound", {"own", "step"}, "own",
+      "time.mass_scaling_bound", {"own", "step"}, "step",
       "What the selective mass scaling holds a stiffened particle's Gershgorin bound G/m to (times the "
       "square "
       "of the step reduction): its own intact value (`own`), or the larger of that and the intact tube's "
       "measured omega_max^2 = (2/critical step)^2 (`step`), which leaves alone a particle whose intact bound "
       "was below what the step allows (on the Chao tubes the inner layer's, 0.55 omega_max^2 on the regular "
-      "lattice; most particles of a jittered one, `particles.jitter`). docs/theory.md §6.",
+      "lattice; most particles of a jittered one, `particles.jitter`): about 45 % less mass per broken link, "
+      "as stable. The default from session 17; `own` reproduces the runs made before it. docs/theory.md §6.",
       [](Case& c, int v) { c.time.mass_scaling_bound = static_cast<MassScalingBound>(v); }));
   // [fracture]
   s.push_back(boolean("fracture.enabled", "false", "Break links between particles (issue 6).",
