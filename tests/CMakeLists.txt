@@ -35,6 +35,10 @@ add_test(NAME vtu_independent_reader
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_vtu_reader.py $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
 set_tests_properties(vtu_independent_reader PROPERTIES LABELS unit)
 
+add_test(NAME tube_bending_split
+  COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tube_bending.py)
+set_tests_properties(tube_bending_split PROPERTIES LABELS unit)
+
 add_executable(detfrac_verification_tests ${DETFRAC_VERIFICATION_TEST_SOURCES})
 target_link_libraries(detfrac_verification_tests PRIVATE detfrac_lib GTest::gtest_main detfrac_warnings)
 gtest_discover_tests(detfrac_verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
