@@ -21,8 +21,9 @@ reference tube (bins of --bin mm, default 20), over the particles still attached
   * the breaks within 100 mm of either end by then (crack_map.csv), their angles and axial spread.
 A pure membrane bulge has b = c = 0 and no deflection; a beam bent by a side force F has M growing towards
 the clamps with its tension side opposite at the ends and the middle. The picture (--png, default
-OUT_DIR/tube_bending.png) draws the deflection along the tube and the bending stress at the sections
-nearest the ends against time, with the end breaks' times.
+OUT_DIR/tube_bending.png) draws the deflection along the tube, the bending stress along it (signed: + where
+the tension side faces the notch), and the bending stress at the sections nearest the ends against time,
+with the end breaks' times.
 """
 import math
 import sys
@@ -164,37 +165,48 @@ def main(argv):
                   f"{r['bending_MPa']:11.1f}  {r['tension_deg']:14.0f}  {M:5.0f}  {r['attached']:8d}")
         for line in describe_breaks(end_breaks(out, length_m, t), length_m):
             print(line)
-    picture(history, picked, end_breaks(out, length_m, 1e9), length_m, png)
+    nz, nl = parse_mm(deck["notch"]["z_center"]), parse_mm(deck["notch"]["length"])
+    th_n = float(deck["notch"]["theta"].split()[0])
+    picture(history, picked, end_breaks(out, length_m, 1e9), length_m, (nz - nl / 2, nz + nl / 2, th_n), png)
     print(f"picture: {png}")
     return 0
 
 
-def picture(history, picked, breaks, length_m, png):
+def picture(history, picked, breaks, length_m, notch, png):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.5))
+    z0, z1, th_n = notch
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(16, 4.5))
     for t, rows in picked.items():
         z = [1e3 * r["z_m"] for r in rows if r]
         w = [r["defl_mm"] for r in rows if r]
+        # signed: + when the section's tension side faces the notch (theta of the notch line)
+        sb = [r["bending_MPa"] * math.cos(math.radians(r["tension_deg"] - th_n)) for r in rows if r]
         a1.plot(z, w, label=f"{t * 1e3:.2f} ms")
-    a1.set_xlabel("z (mm, reference)")
-    a1.set_ylabel("lateral deflection of the section (mm)")
-    a1.set_title("the tube's axis, displaced sideways")
-    a1.legend(fontsize=8)
+        a2.plot(z, sb, label=f"{t * 1e3:.2f} ms")
+    for a in (a1, a2):
+        a.axvspan(1e3 * z0, 1e3 * z1, color="0.85", zorder=0)
+        a.set_xlabel("z (mm, reference; grey: the notch)")
+        a.legend(fontsize=8)
+    a1.set_ylabel("mean sideways displacement of the section (mm)")
+    a1.set_title("the tube's axis, displaced sideways\n(at the notch: the flaps, not an axis)")
+    a2.axhline(0, color="k", lw=0.5)
+    a2.set_ylabel("axial bending stress, outer fibre (MPa)")
+    a2.set_title("bending along the tube\n(+: tension on the notch's side)")
     t = np.array([h[0] for h in history]) * 1e3
     up = [h[1]["bending_MPa"] if h[1] else np.nan for h in history]
     dn = [h[2]["bending_MPa"] if h[2] else np.nan for h in history]
-    a2.plot(t, up, label="section at the upstream clamp")
-    a2.plot(t, dn, label="section at the downstream clamp")
+    a3.plot(t, up, label="section at the upstream clamp")
+    a3.plot(t, dn, label="section at the downstream clamp")
     for z, _, s in breaks:
-        a2.axvline(s * 1e3, color="red" if z > 0.5 * length_m else "blue", alpha=0.05)
-    a2.set_xlabel("t (ms)")
-    a2.set_ylabel("axial bending stress, outer fibre (MPa)")
-    a2.set_title("bending at the clamps (lines: breaks within 100 mm of an end)")
-    a2.legend(fontsize=8)
+        a3.axvline(s * 1e3, color="red" if z > 0.5 * length_m else "blue", alpha=0.05)
+    a3.set_xlabel("t (ms)")
+    a3.set_ylabel("axial bending stress, outer fibre (MPa)")
+    a3.set_title("bending at the clamps\n(vertical lines: breaks within 100 mm of an end)")
+    a3.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(png, dpi=110)
 
