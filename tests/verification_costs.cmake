@@ -7,4 +7,5 @@ set_tests_properties(Fracture.ConjugateGatherKeepsTheForcesWorkEqualToTheStressW
 set_tests_properties(Dynamic.MovingStepLoadAmplificationAndRing PROPERTIES COST 162)
 set_tests_properties(Dynamic.CjTaylorLoadAtTheNotchStation PROPERTIES COST 129)
 set_tests_properties(Plastic.PulledTubeFollowsUniaxialReference PROPERTIES COST 111)
+set_tests_properties(Dynamic.PinnedTubeSwingsAtTimoshenkosFrequencyAndClampedFaster PROPERTIES COST 130)
 set_tests_properties(Dynamic.BreathingFrequencyFreeShortTube PROPERTIES COST 52)

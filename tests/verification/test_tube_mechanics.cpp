@@ -5,7 +5,9 @@
 //    first axial mode is far above);
 //  * energy conservation of free vibration and boundedness of a random velocity field over 20,000 steps;
 //  * a pressure step moving at 2374 m/s: peak hoop strain ≈ 2.0 pR/(Eh) and a trailing ring at ≈ 39.8 kHz
-//    (reference_data.md §4, Tang 1965 shell model: Φ = 2.01, 39.76 kHz).
+//    (reference_data.md §4, Tang 1965 shell model: Φ = 2.01, 39.76 kHz);
+//  * the tube as a beam: a pinned 0.2 m tube swings sideways at the first frequency of a pinned-pinned
+//    Timoshenko beam (Cowper's shear coefficient), a clamped one far faster.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -155,4 +157,67 @@ TEST(Dynamic, CjTaylorLoadAtTheNotchStation) {
   const double phi = *std::max_element(h.begin(), h.end()) / eps_s;
   EXPECT_NEAR(phi, 1.97, 0.1);
   RecordProperty("amplification", std::to_string(phi));
+}
+
+namespace {
+// The first bending mode of a pinned-pinned Timoshenko beam (Timoshenko 1921; the determinant of his two
+// equations for w = W sin kz, ψ = Ψ cos kz, k = π/L), for the tube's exact A and I and Cowper's shear
+// coefficient of a thin circular tube, κ = 2(1 + ν)/(4 + 3ν) (J. Appl. Mech. 33, 1966). For L = 0.2 m it is
+// 12 % below the Euler-Bernoulli (π/L)² √(EI/ρA), so the test tells the two apart.
+double timoshenko_pinned_hz(double L) {
+  const double A = std::numbers::pi * (kRo * kRo - kRi * kRi);
+  const double I = std::numbers::pi * (std::pow(kRo, 4) - std::pow(kRi, 4)) / 4;
+  const double kGA = 2 * (1 + kNu) / (4 + 3 * kNu) * kE / (2 * (1 + kNu)) * A, k = std::numbers::pi / L;
+  const double c2 = kRho * A * kRho * I;
+  const double c1 = -(kGA * k * k * kRho * I + kRho * A * (kE * I * k * k + kGA));
+  const double c0 = kGA * k * k * (kE * I * k * k + kGA) - kGA * k * kGA * k;
+  return std::sqrt((-c1 - std::sqrt(c1 * c1 - 4 * c2 * c0)) / (2 * c2)) / (2 * std::numbers::pi);
+}
+
+// Released with the pinned beam's first mode shape as its velocity, v = V sin(πz/L) e_x, a tube swings
+// sideways as u_mid(t) = (V/ω) sin ωt: the first time the mid-span section's mean u_x comes back through
+// zero is half a period. Returns the frequency 1/(2 t_half), or 0 if it never comes back by time.end.
+double first_bending_hz(const char* ends, const char* spacing, const char* end_time) {
+  const double L = 0.2;
+  Sim sim({"tube.length=\"0.2 m\"", std::string("tube.ends=\"") + ends + "\"", "notch.enabled=false",
+           std::string("particles.spacing=\"") + spacing + "\"", std::string("time.end=\"") + end_time + "\"",
+           "probe=[]"});
+  const auto& X = sim.solid->reference();
+  std::vector<Eigen::Vector3d> v(X.size());
+  std::vector<std::size_t> mid;
+  double dz = 1e9;
+  for (const auto& x : X) dz = std::min(dz, std::abs(x.z() - 0.5 * L));
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    v[i] = Eigen::Vector3d(0.1 * std::sin(std::numbers::pi * X[i].z() / L), 0, 0);
+    if (std::abs(std::abs(X[i].z() - 0.5 * L) - dz) < 1e-6) mid.push_back(i);
+  }
+  sim.solid->set_velocity(v);
+  double t_prev = 0, u_prev = 0, u_max = 0;
+  while (sim.solid->time_s() < sim.c().time.end_s - 1e-12) {
+    sim.solid->step(sim.timers);
+    double u = 0;
+    for (auto i : mid) u += sim.solid->position()[i].x() - X[i].x();
+    u /= static_cast<double>(mid.size());
+    const double t = sim.solid->time_s();
+    u_max = std::max(u_max, u);
+    if (u_max > 0 && u_prev > 0 && u <= 0) return 1.0 / (2 * (t_prev + (t - t_prev) * u_prev / (u_prev - u)));
+    t_prev = t;
+    u_prev = u;
+  }
+  return 0.0;
+}
+}  // namespace
+
+TEST(Dynamic, PinnedTubeSwingsAtTimoshenkosFrequencyAndClampedFaster) {
+  // tube.ends = "pinned" must leave the end sections free to turn: the pinned beam's frequency, and a
+  // clamped tube (no turning) much stiffer (Euler-Bernoulli: 22.37 / π² = 2.27 times).
+  const double f_ref = timoshenko_pinned_hz(0.2);
+  // At 2.24 mm in plane (56 particles round, 3 layers); at the Chao default of 3.16 mm the swing is 3.5 %
+  // fast, one resolution coarser than this check. The clamped twin needs only the gross ratio.
+  const double f_pinned = first_bending_hz("pinned", "2.24 mm", "0.26 ms");
+  EXPECT_NEAR(f_pinned / f_ref, 1.0, 0.03) << "pinned " << f_pinned << " Hz, Timoshenko " << f_ref << " Hz";
+  const double f_clamped = first_bending_hz("clamped", "3.16 mm", "0.12 ms");
+  EXPECT_GT(f_clamped / f_pinned, 1.6) << "clamped " << f_clamped << " Hz against pinned " << f_pinned;
+  RecordProperty("pinned_rel_error", std::to_string(f_pinned / f_ref - 1));
+  RecordProperty("clamped_over_pinned", std::to_string(f_clamped / f_pinned));
 }

@@ -7,7 +7,7 @@
 
 namespace detfrac {
 
-enum class TubeEnds { clamped, free };
+enum class TubeEnds { clamped, free, pinned };
 enum class Basis { quadratic, linear };
 enum class MaterialModel { elastic, thermo_viscoplastic };
 enum class TemperatureDependence { none, seed };

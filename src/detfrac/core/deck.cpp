@@ -139,8 +139,13 @@ std::vector<KeySpec> build_schema() {
                        "Length of the specimen tube; z runs from 0 (upstream, ignition side) to this length.",
                        [](Case& c, double v) { c.tube.length_m = v; }));
   s.push_back(enumeration(
-      "tube.ends", {"clamped", "free"}, "clamped",
-      "End condition of both end rings: `clamped` holds the end particles fixed, `free` leaves them free.",
+      "tube.ends", {"clamped", "free", "pinned"}, "clamped",
+      "End condition of both end rings: `clamped` holds the end particles fixed, `free` leaves them free, "
+      "`pinned` holds them radially and circumferentially but leaves them free axially, so that an end "
+      "section can turn like a beam's pinned end and carries no bending moment (a side force on a clamped "
+      "tube puts its largest moments at the clamps, docs/validation.md). The experiment's flanged ends lie "
+      "between `pinned` and `clamped`. With `boundary.downstream_velocity` the upstream ring of a pinned "
+      "tube is held axially too.",
       [](Case& c, int v) { c.tube.ends = static_cast<TubeEnds>(v); }));
   // [notch]
   s.push_back(boolean("notch.enabled", "true", "Cut the axial surface notch; `false` gives an intact tube.",
@@ -329,7 +334,7 @@ std::vector<KeySpec> build_schema() {
   s.push_back(quantity(
       "boundary.downstream_velocity", speed(), "\"0 m/s\"", any(),
       "Axial velocity prescribed on the downstream end set, for pull tests. The upstream end is held "
-      "axially (both ends radially too when `tube.ends = \"clamped\"`).",
+      "axially (both ends radially too when `tube.ends = \"clamped\"` or `\"pinned\"`).",
       [](Case& c, double v) { c.boundary.downstream_velocity_m_s = v; }));
   s.push_back(quantity("boundary.ramp", time(), "\"1 us\"", non_negative(),
                        "Rise time of `boundary.downstream_velocity`.",

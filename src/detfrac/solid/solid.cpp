@@ -96,12 +96,19 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   // A pulled free tube is held axially only at its upstream end (a sliding grip, like the pulled end):
   // holding it radially too restrains the Poisson contraction there, and the clamp's bending boundary
   // layer raises the surface axial stress by ~ν√(3/(1−ν²)) ≈ 60 %, which is not the uniaxial test.
-  if (c.tube.ends == TubeEnds::clamped)
+  // A pinned end ring is held radially and circumferentially only: its axial freedom lets the section
+  // turn (u_z varying as cos theta), so the end carries no beam moment.
+  const bool pinned = c.tube.ends == TubeEnds::pinned;
+  if (c.tube.ends == TubeEnds::clamped || (pinned && pull))
     for (auto i : tube.upstream_end) fixed_[static_cast<std::size_t>(i)] = 1;
+  else if (pinned)
+    for (auto i : tube.upstream_end) fixed_[static_cast<std::size_t>(i)] = 4;
   else if (pull)
     for (auto i : tube.upstream_end) fixed_[static_cast<std::size_t>(i)] = 3;
   if (c.tube.ends == TubeEnds::clamped)
     for (auto i : tube.downstream_end) fixed_[static_cast<std::size_t>(i)] = 1;
+  else if (pinned)
+    for (auto i : tube.downstream_end) fixed_[static_cast<std::size_t>(i)] = 4;
   if (pull)
     for (auto i : tube.downstream_end) fixed_[static_cast<std::size_t>(i)] = 2;
   for (std::size_t i = 0; i < n; ++i)
@@ -213,10 +220,12 @@ void Solid::constrain(std::size_t i, Eigen::Vector3d& v, double vz) const {
     v.setZero();
   } else if (fixed_[i] == 2) {
     // Pulled end: axial velocity prescribed; held radially and circumferentially when the ends are clamped.
-    if (case_.tube.ends == TubeEnds::clamped) v.head<2>().setZero();
+    if (case_.tube.ends != TubeEnds::free) v.head<2>().setZero();
     v.z() = vz;
   } else if (fixed_[i] == 3) {
     v.z() = 0.0;
+  } else if (fixed_[i] == 4) {
+    v.head<2>().setZero();
   }
 }
 

@@ -297,7 +297,8 @@ class Solid {
   std::vector<std::int32_t> inner_;
   std::vector<double> inner_area_;
   std::vector<Eigen::Vector3d> inner_normal_;
-  std::vector<std::uint8_t> fixed_;  // 1: held, 2: prescribed axial velocity, 3: held axially
+  std::vector<std::uint8_t> fixed_;  // 1: held, 2: prescribed axial velocity, 3: held axially, 4: held
+                                     // radially and circumferentially (pinned)
   std::vector<std::int32_t> fixed_list_;
   bool forces_current_ = false;
 
