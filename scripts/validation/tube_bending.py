@@ -18,7 +18,8 @@ reference tube (bins of --bin mm, default 20), over the particles still attached
     sigma_zz(theta) = a + b cos(theta) + c sin(theta): a is the axial membrane stress, sqrt(b^2 + c^2) the
     bending stress at the outer fibre and atan2(c, b) the angle of its tension side; the bending moment is
     then M = sqrt(b^2 + c^2) pi R^2 h (thin tube, I = pi R^3 h);
-  * the breaks within 100 mm of either end by then (crack_map.csv), their angles and axial spread.
+  * the breaks within 100 mm of either end by then (crack_map.csv), their angles and axial spread;
+and, over every snapshot, the largest bending stress of the sections next to each clamp.
 A pure membrane bulge has b = c = 0 and no deflection; a beam bent by a side force F has M growing towards
 the clamps with its tension side opposite at the ends and the middle. The picture (--png, default
 OUT_DIR/tube_bending.png) draws the deflection along the tube, the bending stress along it (signed: + where
@@ -165,6 +166,11 @@ def main(argv):
                   f"{r['bending_MPa']:11.1f}  {r['tension_deg']:14.0f}  {M:5.0f}  {r['attached']:8d}")
         for line in describe_breaks(end_breaks(out, length_m, t), length_m):
             print(line)
+    for k, name in ((1, "upstream"), (2, "downstream")):
+        vals = [(h[k]["bending_MPa"], h[0], h[k]["tension_deg"]) for h in history if h[k]]
+        b, t, th = max(vals)
+        print(f"largest bending at the {name} end section over the run: {b:.1f} MPa at {t * 1e3:.3f} ms, "
+              f"tension at {th:.0f} deg")
     nz, nl = parse_mm(deck["notch"]["z_center"]), parse_mm(deck["notch"]["length"])
     th_n = float(deck["notch"]["theta"].split()[0])
     picture(history, picked, end_breaks(out, length_m, 1e9), length_m, (nz - nl / 2, nz + nl / 2, th_n), png)
@@ -199,13 +205,13 @@ def picture(history, picked, breaks, length_m, notch, png):
     t = np.array([h[0] for h in history]) * 1e3
     up = [h[1]["bending_MPa"] if h[1] else np.nan for h in history]
     dn = [h[2]["bending_MPa"] if h[2] else np.nan for h in history]
-    a3.plot(t, up, label="section at the upstream clamp")
-    a3.plot(t, dn, label="section at the downstream clamp")
+    a3.plot(t, up, label="section next to the upstream end")
+    a3.plot(t, dn, label="section next to the downstream end")
     for z, _, s in breaks:
         a3.axvline(s * 1e3, color="red" if z > 0.5 * length_m else "blue", alpha=0.05)
     a3.set_xlabel("t (ms)")
     a3.set_ylabel("axial bending stress, outer fibre (MPa)")
-    a3.set_title("bending at the clamps\n(vertical lines: breaks within 100 mm of an end)")
+    a3.set_title("bending at the ends\n(vertical lines: breaks within 100 mm of an end)")
     a3.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(png, dpi=110)
