@@ -219,7 +219,7 @@ void Solid::constrain(std::size_t i, Eigen::Vector3d& v, double vz) const {
   if (fixed_[i] == 1) {
     v.setZero();
   } else if (fixed_[i] == 2) {
-    // Pulled end: axial velocity prescribed; held radially and circumferentially when the ends are clamped.
+    // Pulled end: axial velocity prescribed; held radially and circumferentially unless the ends are free.
     if (case_.tube.ends != TubeEnds::free) v.head<2>().setZero();
     v.z() = vz;
   } else if (fixed_[i] == 3) {
