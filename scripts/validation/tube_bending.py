@@ -153,7 +153,8 @@ def main(argv):
         rows = sections(read_vtu(path), length_m, bin_mm * 1e-3)
         good = [r for r in rows if r]
         history.append((t, rows[0], rows[-1], max(r["defl_mm"] for r in good)))
-        if any(abs(t - want) < 0.5 * (t_all[1] - t_all[0]) for want in times):
+        half_gap = 0.5 * (t_all[1] - t_all[0]) if len(t_all) > 1 else 1e-12
+        if any(abs(t - want) < half_gap for want in times):
             picked[t] = rows
     for t, rows in picked.items():
         print(f"t = {t * 1e3:.3f} ms  (sections of {bin_mm:.0f} mm; M = bending stress x pi R^2 h)")
@@ -168,6 +169,9 @@ def main(argv):
             print(line)
     for k, name in ((1, "upstream"), (2, "downstream")):
         vals = [(h[k]["bending_MPa"], h[0], h[k]["tension_deg"]) for h in history if h[k]]
+        if not vals:
+            print(f"the {name} end section has too few attached particles in every snapshot")
+            continue
         b, t, th = max(vals)
         print(f"largest bending at the {name} end section over the run: {b:.1f} MPa at {t * 1e3:.3f} ms, "
               f"tension at {th:.0f} deg")
