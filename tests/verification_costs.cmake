@@ -8,4 +8,5 @@ set_tests_properties(Dynamic.MovingStepLoadAmplificationAndRing PROPERTIES COST 
 set_tests_properties(Dynamic.CjTaylorLoadAtTheNotchStation PROPERTIES COST 129)
 set_tests_properties(Plastic.PulledTubeFollowsUniaxialReference PROPERTIES COST 111)
 set_tests_properties(Dynamic.PinnedTubeSwingsAtTimoshenkosFrequencyAndClampedFaster PROPERTIES COST 130)
+set_tests_properties(Dynamic.SpringEndedTubeSwingsAtTheSpringBeamsFrequency PROPERTIES COST 100)
 set_tests_properties(Dynamic.BreathingFrequencyFreeShortTube PROPERTIES COST 52)

@@ -81,6 +81,23 @@ TEST(Deck, CoupledVentingNeedsTheGasRun) {
                {"deck.toml:5", "gas.solver", "squeezed", "\"finite_volume\""});
 }
 
+TEST(Deck, SpringEndsNeedTheirStiffnessAndOnlyThem) {
+  expect_error("[tube]\nends = \"spring\"\n",
+               {"deck.toml:2", "tube.end_rotational_stiffness", "needs the springs' stiffness"});
+  expect_error("[tube]\nend_rotational_stiffness = \"2 kN m/rad\"\n",
+               {"deck.toml:2", "tube.end_rotational_stiffness", "tube.ends = \"spring\""});
+  expect_error("[tube]\nends = \"spring\"\nend_rotational_stiffness = \"2 kN m\"\n",
+               {"tube.end_rotational_stiffness", "rotational stiffness"});
+  expect_error(
+      "[tube]\nends = \"spring\"\nend_rotational_stiffness = \"2 kN m/rad\"\n[boundary]\n"
+      "downstream_velocity = \"1 m/s\"\n",
+      {"tube.ends", "cannot turn", "\"pinned\""});
+  const auto c = deck::load_text("[tube]\nends = \"spring\"\nend_rotational_stiffness = \"2 kN m/rad\"\n",
+                                 "deck.toml", {});
+  EXPECT_EQ(c.value.tube.ends, TubeEnds::spring);
+  EXPECT_DOUBLE_EQ(c.value.tube.end_rotational_stiffness_N_m_per_rad, 2000.0);
+}
+
 TEST(Deck, TooFewLayers) {
   expect_error("[particles]\nlayers = 1\n", {"deck.toml:2", "particles.layers", "[2, 16]"});
 }

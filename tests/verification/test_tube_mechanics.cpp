@@ -7,12 +7,18 @@
 //  * a pressure step moving at 2374 m/s: peak hoop strain ≈ 2.0 pR/(Eh) and a trailing ring at ≈ 39.8 kHz
 //    (reference_data.md §4, Tang 1965 shell model: Φ = 2.01, 39.76 kHz);
 //  * the tube as a beam: a pinned 0.2 m tube swings sideways at the first frequency of a pinned-pinned
-//    Timoshenko beam (Cowper's shear coefficient), a clamped one far faster.
+//    Timoshenko beam (Cowper's shear coefficient), a clamped one far faster; with rotational springs on
+//    its end sections (tube.ends = "spring") at the frequency of a Timoshenko beam with those springs,
+//    from a 1D finite-element eigen-solve that is itself checked here against the pinned closed form.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
+#include <tuple>
 
 #include "sim.hpp"
 
@@ -174,21 +180,89 @@ double timoshenko_pinned_hz(double L) {
   return std::sqrt((-c1 - std::sqrt(c1 * c1 - 4 * c2 * c0)) / (2 * c2)) / (2 * std::numbers::pi);
 }
 
-// Released with the pinned beam's first mode shape as its velocity, v = V sin(πz/L) e_x, a tube swings
-// sideways as u_mid(t) = (V/ω) sin ωt: the first time the mid-span section's mean u_x comes back through
-// zero is half a period. Returns the frequency 1/(2 t_half), or 0 if it never comes back by time.end.
-double first_bending_hz(const char* ends, const char* spacing, const char* end_time) {
+// The first bending mode of a Timoshenko beam with w = 0 at both ends and a rotational spring of stiffness
+// K on each end section (moment EI ψ' = ±K ψ): a finite-element eigen-solve, n two-node elements, linear w
+// and ψ, the shear term at the element's midpoint (no locking; the frequency converges as 1/n²), consistent
+// translational and rotary mass. K = 0 is the pinned beam above, K → ∞ the clamped one. Returns the
+// frequency and the mode's w at the n + 1 nodes, scaled to a largest |w| of 1.
+struct BeamMode {
+  double hz;
+  std::vector<double> w;
+};
+BeamMode timoshenko_spring_mode(double L, double K, int n) {
+  const double A = std::numbers::pi * (kRo * kRo - kRi * kRi);
+  const double I = std::numbers::pi * (std::pow(kRo, 4) - std::pow(kRi, 4)) / 4;
+  const double kGA = 2 * (1 + kNu) / (4 + 3 * kNu) * kE / (2 * (1 + kNu)) * A, h = L / n;
+  const int dofs = 2 * (n + 1);  // (w, ψ) per node
+  Eigen::MatrixXd Kg = Eigen::MatrixXd::Zero(dofs, dofs), Mg = Eigen::MatrixXd::Zero(dofs, dofs);
+  for (int e = 0; e < n; ++e) {
+    const Eigen::Vector4d b(-1 / h, -0.5, 1 / h, -0.5);  // γ = w' − ψ at the midpoint
+    Eigen::Matrix4d ke = kGA * h * b * b.transpose(), me = Eigen::Matrix4d::Zero();
+    const int w1 = 0, p1 = 1, w2 = 2, p2 = 3;
+    ke(p1, p1) += kE * I / h, ke(p2, p2) += kE * I / h, ke(p1, p2) -= kE * I / h, ke(p2, p1) -= kE * I / h;
+    for (auto [a, c, rho_x] : {std::tuple{w1, w2, kRho * A}, std::tuple{p1, p2, kRho * I}}) {
+      me(a, a) = me(c, c) = rho_x * h / 3;
+      me(a, c) = me(c, a) = rho_x * h / 6;
+    }
+    Kg.block<4, 4>(2 * e, 2 * e) += ke;
+    Mg.block<4, 4>(2 * e, 2 * e) += me;
+  }
+  Kg(1, 1) += K;
+  Kg(dofs - 1, dofs - 1) += K;
+  // w = 0 at both ends: drop dofs 0 and dofs − 2.
+  std::vector<int> keep;
+  for (int d = 0; d < dofs; ++d)
+    if (d != 0 && d != dofs - 2) keep.push_back(d);
+  const auto m = static_cast<Eigen::Index>(keep.size());
+  Eigen::MatrixXd Kr(m, m), Mr(m, m);
+  for (Eigen::Index a = 0; a < m; ++a)
+    for (Eigen::Index c = 0; c < m; ++c) {
+      Kr(a, c) = Kg(keep[static_cast<std::size_t>(a)], keep[static_cast<std::size_t>(c)]);
+      Mr(a, c) = Mg(keep[static_cast<std::size_t>(a)], keep[static_cast<std::size_t>(c)]);
+    }
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kr, Mr);
+  BeamMode mode{std::sqrt(es.eigenvalues()(0)) / (2 * std::numbers::pi), std::vector<double>(n + 1, 0.0)};
+  double w_max = 0;
+  for (Eigen::Index a = 0; a < m; ++a)
+    if (keep[static_cast<std::size_t>(a)] % 2 == 0) {
+      const double w = es.eigenvectors()(a, 0);
+      mode.w[static_cast<std::size_t>(keep[static_cast<std::size_t>(a)] / 2)] = w;
+      if (std::abs(w) > std::abs(w_max)) w_max = w;
+    }
+  for (auto& w : mode.w) w /= w_max;
+  return mode;
+}
+
+// Released with a beam's first mode shape as its velocity, v = V φ(z) e_x, a tube swings sideways as
+// u_mid(t) = (V/ω) sin ωt: the first time the mid-span section's mean u_x comes back through zero is half a
+// period. φ is sin(πz/L) (the pinned mode) unless `shape` gives the mode at equally spaced nodes. Returns
+// the frequency 1/(2 t_half), or 0 if it never comes back by time.end; `balance` gets the largest energy
+// balance error of the swing.
+double first_bending_hz(const char* ends, const char* spacing, const char* end_time,
+                        const std::vector<std::string>& extra = {}, const std::vector<double>& shape = {},
+                        double* balance = nullptr) {
   const double L = 0.2;
-  Sim sim({"tube.length=\"0.2 m\"", std::string("tube.ends=\"") + ends + "\"", "notch.enabled=false",
-           std::string("particles.spacing=\"") + spacing + "\"", std::string("time.end=\"") + end_time + "\"",
-           "probe=[]"});
+  std::vector<std::string> sets{"tube.length=\"0.2 m\"",
+                                std::string("tube.ends=\"") + ends + "\"",
+                                "notch.enabled=false",
+                                std::string("particles.spacing=\"") + spacing + "\"",
+                                std::string("time.end=\"") + end_time + "\"",
+                                "probe=[]"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  Sim sim(sets);
+  auto phi = [&](double z) {
+    if (shape.empty()) return std::sin(std::numbers::pi * z / L);
+    const double s = std::clamp(z / L, 0.0, 1.0) * static_cast<double>(shape.size() - 1);
+    const auto k = std::min(static_cast<std::size_t>(s), shape.size() - 2);
+    return shape[k] + (s - static_cast<double>(k)) * (shape[k + 1] - shape[k]);
+  };
   const auto& X = sim.solid->reference();
   std::vector<Eigen::Vector3d> v(X.size());
   std::vector<std::size_t> mid;
   double dz = 1e9;
   for (const auto& x : X) dz = std::min(dz, std::abs(x.z() - 0.5 * L));
   for (std::size_t i = 0; i < X.size(); ++i) {
-    v[i] = Eigen::Vector3d(0.1 * std::sin(std::numbers::pi * X[i].z() / L), 0, 0);
+    v[i] = Eigen::Vector3d(0.1 * phi(X[i].z()), 0, 0);
     if (std::abs(std::abs(X[i].z() - 0.5 * L) - dz) < 1e-6) mid.push_back(i);
   }
   sim.solid->set_velocity(v);
@@ -200,7 +274,10 @@ double first_bending_hz(const char* ends, const char* spacing, const char* end_t
     u /= static_cast<double>(mid.size());
     const double t = sim.solid->time_s();
     u_max = std::max(u_max, u);
-    if (u_max > 0 && u_prev > 0 && u <= 0) return 1.0 / (2 * (t_prev + (t - t_prev) * u_prev / (u_prev - u)));
+    if (balance) *balance = std::max(*balance, sim.solid->energies().balance_error());
+    if (u_max > 0 && u_prev > 0 && u <= 0) {
+      return 1.0 / (2 * (t_prev + (t - t_prev) * u_prev / (u_prev - u)));
+    }
     t_prev = t;
     u_prev = u;
   }
@@ -220,4 +297,33 @@ TEST(Dynamic, PinnedTubeSwingsAtTimoshenkosFrequencyAndClampedFaster) {
   EXPECT_GT(f_clamped / f_pinned, 1.6) << "clamped " << f_clamped << " Hz against pinned " << f_pinned;
   RecordProperty("pinned_rel_error", std::to_string(f_pinned / f_ref - 1));
   RecordProperty("clamped_over_pinned", std::to_string(f_clamped / f_pinned));
+}
+
+TEST(Dynamic, SpringEndedTubeSwingsAtTheSpringBeamsFrequency) {
+  // The reference first: the eigen-solve with K = 0 is the pinned closed form, and its frequency grows
+  // with K towards the clamped beam's.
+  const double L = 0.2;
+  const double f_pinned_fe = timoshenko_spring_mode(L, 0.0, 200).hz, f_pinned = timoshenko_pinned_hz(L);
+  EXPECT_NEAR(f_pinned_fe / f_pinned, 1.0, 1e-3) << "FE " << f_pinned_fe << " Hz, closed form " << f_pinned;
+  // K L/EI = 3.8 (EI = 1.59 kN m^2): the frequency lies a third of the way up from pinned (2,486 Hz) to
+  // clamped (4,220 Hz), where an end that ignored its spring, or held its section still, is 24 % or 28 %
+  // off.
+  const double K = 3e4;
+  const BeamMode mode = timoshenko_spring_mode(L, K, 200);
+  const double f_clamped_fe = timoshenko_spring_mode(L, 1e12, 200).hz;
+  ASSERT_GT(mode.hz, 1.2 * f_pinned);
+  ASSERT_LT(mode.hz, 0.85 * f_clamped_fe);
+  double balance = 0;
+  const double f = first_bending_hz("spring", "2.24 mm", "0.2 ms",
+                                    {"tube.end_rotational_stiffness=\"30 kN m/rad\""}, mode.w, &balance);
+  EXPECT_NEAR(f / mode.hz, 1.0, 0.03)
+      << "spring ends " << f << " Hz, Timoshenko with springs " << mode.hz << " Hz";
+  // The springs' work is booked with the external work: the balance closes through the quarter period
+  // where the springs hold their largest energy.
+  EXPECT_LT(balance, 1e-4) << "energy balance error";
+  RecordProperty("spring_rel_error", std::to_string(f / mode.hz - 1));
+  RecordProperty("spring_reference_Hz", std::to_string(mode.hz));
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3e", balance);
+  RecordProperty("energy_balance_error", text);
 }

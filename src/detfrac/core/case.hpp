@@ -7,7 +7,7 @@
 
 namespace detfrac {
 
-enum class TubeEnds { clamped, free, pinned };
+enum class TubeEnds { clamped, free, pinned, spring };
 enum class Basis { quadratic, linear };
 enum class MaterialModel { elastic, thermo_viscoplastic };
 enum class TemperatureDependence { none, seed };
@@ -54,6 +54,7 @@ struct Case {
   struct {
     double inner_radius_m, wall_thickness_m, length_m;
     TubeEnds ends;
+    double end_rotational_stiffness_N_m_per_rad;  // of each end section, tube.ends = "spring"
     double outer_radius_m() const { return inner_radius_m + wall_thickness_m; }
     double mean_radius_m() const { return inner_radius_m + 0.5 * wall_thickness_m; }
   } tube{};

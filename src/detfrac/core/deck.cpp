@@ -139,14 +139,24 @@ std::vector<KeySpec> build_schema() {
                        "Length of the specimen tube; z runs from 0 (upstream, ignition side) to this length.",
                        [](Case& c, double v) { c.tube.length_m = v; }));
   s.push_back(enumeration(
-      "tube.ends", {"clamped", "free", "pinned"}, "clamped",
+      "tube.ends", {"clamped", "free", "pinned", "spring"}, "clamped",
       "End condition of both end rings: `clamped` holds the end particles fixed, `free` leaves them free, "
       "`pinned` holds them radially and circumferentially but leaves them free axially, so that an end "
       "section can turn like a beam's pinned end and carries no bending moment (a side force on a clamped "
-      "tube puts its largest moments at the clamps, docs/validation.md). The experiment's flanged ends lie "
-      "between `pinned` and `clamped`. With `boundary.downstream_velocity` the upstream ring of a pinned "
-      "tube is held axially too.",
+      "tube puts its largest moments at the clamps, docs/validation.md). `spring` is `pinned` with a "
+      "rotational spring on each end section (`tube.end_rotational_stiffness`), the elastic restraint of a "
+      "flange: the experiment's flanged ends lie between `pinned` and `clamped`. With "
+      "`boundary.downstream_velocity` the upstream ring of a pinned tube is held axially too; `spring` "
+      "cannot be pulled.",
       [](Case& c, int v) { c.tube.ends = static_cast<TubeEnds>(v); }));
+  s.push_back(quantity(
+      "tube.end_rotational_stiffness", units::rotational_stiffness(), "\"0 N m/rad\"", non_negative(),
+      "With `tube.ends = \"spring\"` (required there, and only there): the moment each end section's "
+      "spring returns per radian of turn, M = K ψ. The turn ψ is the weighted least-squares slope of the "
+      "end ring's axial displacements across the section; the spring's axial forces have no resultant, so "
+      "the end still slides freely. Scale: the tube's EI is 1.6 kN m^2, so K L/EI = 1 on the 914 mm "
+      "specimen is K = 1.7 kN m/rad; K → ∞ is a clamped turn (docs/theory.md §5).",
+      [](Case& c, double v) { c.tube.end_rotational_stiffness_N_m_per_rad = v; }));
   // [notch]
   s.push_back(boolean("notch.enabled", "true", "Cut the axial surface notch; `false` gives an intact tube.",
                       [](Case& c, bool v) { c.notch.enabled = v; }));
@@ -876,6 +886,18 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
     if (c.notch.width_m >= std::numbers::pi * c.tube.outer_radius_m())
       v.error(at("notch.width"), "notch.width", "the notch is wider than half the outer circumference");
   }
+  if (c.tube.ends == TubeEnds::spring && !where.count("tube.end_rotational_stiffness"))
+    v.error(at("tube.ends"), "tube.end_rotational_stiffness",
+            "tube.ends = \"spring\" needs the springs' stiffness; allowed: a rotational stiffness >= 0, "
+            "e.g. tube.end_rotational_stiffness = \"2 kN m/rad\" (0 is \"pinned\")");
+  if (c.tube.ends != TubeEnds::spring && c.tube.end_rotational_stiffness_N_m_per_rad != 0)
+    v.error(at("tube.end_rotational_stiffness"), "tube.end_rotational_stiffness",
+            "is set but tube.ends is not \"spring\", so no spring would carry it; allowed: tube.ends = "
+            "\"spring\", or leave the stiffness out");
+  if (c.tube.ends == TubeEnds::spring && c.boundary.downstream_velocity_m_s != 0)
+    v.error(at("tube.ends"), "tube.ends",
+            "\"spring\" with boundary.downstream_velocity: a pulled end cannot turn, so its spring would "
+            "carry nothing; allowed with a pull: \"clamped\", \"free\", \"pinned\"");
   const double circumference = 2 * std::numbers::pi * c.tube.mean_radius_m();
   if (c.particles.spacing_m > circumference / 8 || c.particles.spacing_m > L / 4)
     v.error(
@@ -1246,6 +1268,7 @@ std::string markdown_reference() {
       << (k.default_literal.empty() ? std::string("required") : fmt::format("`{}`", esc(k.default_literal)))
       << " | " << esc(allowed_text(k)) << " | " << esc(k.doc) << " |\n";
   o << "\nCross-field rules: the notch must be no deeper than the wall, shorter than the tube and inside it; "
+       "tube.end_rotational_stiffness is given exactly when tube.ends = \"spring\", which cannot be pulled; "
        "the spacing must "
        "leave at least 8 particles around and 4 along the tube; probes must lie in the wall and have unique "
        "names; with gas.solver = \"particles\" and gas.reaction = \"cv_burn\", gas.cfl must lie in [0.6, "

@@ -221,6 +221,10 @@ Dimension energy_per_area() {
   return make(0, 1, -2, 0, 0);
 }
 
+Dimension rotational_stiffness() {
+  return make(2, 1, -2, 0, -1);
+}
+
 Dimension operator*(const Dimension& a, const Dimension& b) {
   Dimension r;
   for (std::size_t i = 0; i < r.exponent.size(); ++i) r.exponent[i] = a.exponent[i] + b.exponent[i];
@@ -273,6 +277,7 @@ std::string describe(const Dimension& d) {
       {specific_energy(), "specific energy"},
       {inverse_temperature(), "inverse temperature"},
       {energy_per_area(), "energy per area"},
+      {rotational_stiffness(), "rotational stiffness"},
   };
   for (const auto& [dim, name] : named)
     if (dim == d) return name;
@@ -295,6 +300,7 @@ std::string si_unit(const Dimension& d) {
       {specific_energy(), "J/kg"},
       {inverse_temperature(), "1/K"},
       {energy_per_area(), "J/m^2"},
+      {rotational_stiffness(), "N m/rad"},
   };
   for (const auto& [dim, name] : named)
     if (dim == d) return name;

@@ -23,14 +23,15 @@ Dimension mass();
 Dimension time();
 Dimension temperature();
 Dimension angle();
-Dimension pressure();             // Pa
-Dimension density();              // kg/m^3
-Dimension speed();                // m/s
-Dimension rate();                 // 1/s
-Dimension specific_heat();        // J/(kg K)
-Dimension specific_energy();      // J/kg
-Dimension inverse_temperature();  // 1/K
-Dimension energy_per_area();      // J/m^2 (fracture energy)
+Dimension pressure();              // Pa
+Dimension density();               // kg/m^3
+Dimension speed();                 // m/s
+Dimension rate();                  // 1/s
+Dimension specific_heat();         // J/(kg K)
+Dimension specific_energy();       // J/kg
+Dimension inverse_temperature();   // 1/K
+Dimension energy_per_area();       // J/m^2 (fracture energy)
+Dimension rotational_stiffness();  // N m/rad (moment per angle of turn)
 
 Dimension operator*(const Dimension& a, const Dimension& b);
 Dimension power(const Dimension& a, int n);

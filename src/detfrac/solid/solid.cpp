@@ -98,7 +98,7 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   // layer raises the surface axial stress by ~ν√(3/(1−ν²)) ≈ 60 %, which is not the uniaxial test.
   // A pinned end ring is held radially and circumferentially only: its axial freedom lets the section
   // turn (u_z varying as cos theta), so the end carries no beam moment.
-  const bool pinned = c.tube.ends == TubeEnds::pinned;
+  const bool pinned = c.tube.ends == TubeEnds::pinned || c.tube.ends == TubeEnds::spring;
   if (c.tube.ends == TubeEnds::clamped || (pinned && pull))
     for (auto i : tube.upstream_end) fixed_[static_cast<std::size_t>(i)] = 1;
   else if (pinned)
@@ -113,6 +113,40 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
     for (auto i : tube.downstream_end) fixed_[static_cast<std::size_t>(i)] = 2;
   for (std::size_t i = 0; i < n; ++i)
     if (fixed_[i]) fixed_list_.push_back(static_cast<std::int32_t>(i));
+  if (c.tube.ends == TubeEnds::spring) {
+    std::vector<std::uint8_t> is_inner(n, 0);
+    for (auto i : inner_) is_inner[static_cast<std::size_t>(i)] = 1;
+    end_stiffness_N_m_per_rad_ = c.tube.end_rotational_stiffness_N_m_per_rad;
+    for (const auto* ring : {&tube.upstream_end, &tube.downstream_end}) {
+      // The section's turn is the volume-weighted least-squares slope (a, b) of u_z = c + a x̃ + b ỹ over
+      // the ring, x̃ centred on the ring's centroid: (a, b) = G⁻¹ Σ w_i p_i u_z,i with p_i = (x̃_i, ỹ_i) and
+      // G = Σ w p pᵀ, so g_i = G⁻¹ w_i p_i. Σ g_i = 0 and Σ g_i p_iᵀ = 1: the spring's forces
+      // −K ψ·g_i have no resultant and their moment is exactly −K ψ.
+      EndSpring e;
+      Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+      double w_sum = 0;
+      for (auto i : *ring) {
+        const auto k = static_cast<std::size_t>(i);
+        centre += volume_[k] * X_[k].head<2>();
+        w_sum += volume_[k];
+      }
+      centre /= w_sum;
+      Eigen::Matrix2d G = Eigen::Matrix2d::Zero();
+      for (auto i : *ring) {
+        const auto k = static_cast<std::size_t>(i);
+        const Eigen::Vector2d p = X_[k].head<2>() - centre;
+        G += volume_[k] * p * p.transpose();
+      }
+      const Eigen::Matrix2d G_inv = G.inverse();
+      for (auto i : *ring) {
+        const auto k = static_cast<std::size_t>(i);
+        e.particle.push_back(i);
+        e.g.push_back(G_inv * (volume_[k] * (X_[k].head<2>() - centre)));
+        e.inner.push_back(is_inner[k]);
+      }
+      end_springs_.push_back(std::move(e));
+    }
+  }
 
   if (c.initial.radial_velocity_m_s != 0.0) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -424,7 +458,32 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
       // Nanson: n da = J F^-T N dA; traction −p n.
       f_ext[i] = -p * J * (F.inverse().transpose() * inner_normal_[k]) * inner_area_[k];
     }
+    // The end springs: U = ½ K |ψ|², ψ = Σ g_i u_z,i, so f_z,i = −K ψ·g_i. An inner particle's f_ext was
+    // just rewritten by the pressure; the others hold last call's spring force and start from zero.
+    for (const auto& e : end_springs_) {
+      Eigen::Vector2d psi = Eigen::Vector2d::Zero();
+      for (std::size_t m = 0; m < e.particle.size(); ++m) {
+        const auto i = static_cast<std::size_t>(e.particle[m]);
+        psi += e.g[m] * (x[i].z() - X_[i].z());
+      }
+      for (std::size_t m = 0; m < e.particle.size(); ++m) {
+        const auto i = static_cast<std::size_t>(e.particle[m]);
+        if (!e.inner[m]) f_ext[i].setZero();
+        f_ext[i].z() -= end_stiffness_N_m_per_rad_ * psi.dot(e.g[m]);
+      }
+    }
   }
+}
+
+Eigen::Vector2d Solid::end_turn_rad(std::size_t end) const {
+  Eigen::Vector2d psi = Eigen::Vector2d::Zero();
+  if (end >= end_springs_.size()) return psi;
+  const auto& e = end_springs_[end];
+  for (std::size_t m = 0; m < e.particle.size(); ++m) {
+    const auto i = static_cast<std::size_t>(e.particle[m]);
+    psi += e.g[m] * (x_[i].z() - X_[i].z());
+  }
+  return psi;
 }
 
 double Solid::vent_factor(std::size_t inner_k, double t_s) const {
@@ -1187,6 +1246,16 @@ double Solid::critical_time_step(int max_iterations) {
   // Restore the stresses of the current state.
   compute_forces(x_, t_, f_int_, f_ext_, nullptr, Mode::refresh);
   forces_current_ = true;
+  // The end springs' stiffness K Σ_c g^c g^cᵀ (g^c the n-vector of the c-th slope weights) is left out of
+  // the probe, which holds the end rings still. Its M⁻¹-eigenvalues are those of the 2×2 matrix K H,
+  // H_cd = Σ_i g^c_i g^d_i / m_i, and λ_max(A + B) <= λ_max(A) + λ_max(B): adding K λ_max(H) keeps the
+  // step stable for any stiffness.
+  for (const auto& e : end_springs_) {
+    Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+    for (std::size_t m = 0; m < e.particle.size(); ++m)
+      H += e.g[m] * e.g[m].transpose() / mass_[static_cast<std::size_t>(e.particle[m])];
+    lambda += end_stiffness_N_m_per_rad_ * Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(H).eigenvalues()(1);
+  }
   return 2.0 / std::sqrt(lambda);
 }
 

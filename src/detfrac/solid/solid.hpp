@@ -97,6 +97,9 @@ class Solid {
   // over its column through the wall, over the members it still links to. Needs fracture attached.
   Eigen::Matrix3d criterion_stress(std::size_t i) const;
   double mass_kg() const;  // of the material (without the mass added by mass scaling)
+  // tube.ends = "spring": the turn (ψ_x, ψ_y) of end section 0 (upstream) or 1 (downstream), the slope of
+  // its axial displacement across the section; zero for other end conditions.
+  Eigen::Vector2d end_turn_rad(std::size_t end) const;
   // Mass added by selective mass scaling (time.max_step_reduction) so far, and on how many particles.
   double added_mass_kg() const { return added_mass_kg_; }
   std::int64_t mass_scaled_particles() const { return mass_scaled_; }
@@ -300,6 +303,15 @@ class Solid {
   std::vector<std::uint8_t> fixed_;  // 1: held, 2: prescribed axial velocity, 3: held axially, 4: held
                                      // radially and circumferentially (pinned)
   std::vector<std::int32_t> fixed_list_;
+  // tube.ends = "spring": per end ring, its particles, their slope weights g_i (the section's turn is
+  // ψ = Σ g_i u_z,i) and whether the pressure also loads them (inner surface).
+  struct EndSpring {
+    std::vector<std::int32_t> particle;
+    std::vector<Eigen::Vector2d> g;
+    std::vector<std::uint8_t> inner;
+  };
+  std::vector<EndSpring> end_springs_;
+  double end_stiffness_N_m_per_rad_ = 0;
   bool forces_current_ = false;
 
   double t_ = 0, dt_ = 0, dt_base_ = 0;
