@@ -135,6 +135,17 @@ void print_derived(const Case& c, const Setup& s, std::ostream& os) {
              asum, aexact);
   fmt::print(os, "end sets               upstream {} particles, downstream {}\n", t.upstream_end.size(),
              t.downstream_end.size());
+  if (c.tube.ends == TubeEnds::spring) {
+    // K L/EI places the spring between pinned (0) and clamped (∞) for a beam of the specimen's length.
+    const double ro = c.tube.outer_radius_m(), ri = c.tube.inner_radius_m;
+    const double EI =
+        c.material.youngs_modulus_Pa * std::numbers::pi * (std::pow(ro, 4) - std::pow(ri, 4)) / 4;
+    fmt::print(os,
+               "end springs            K = {:.4g} N m/rad on each end section; K L / EI = {:.3g} (EI of the "
+               "intact section {:.4g} N m^2)\n",
+               c.tube.end_rotational_stiffness_N_m_per_rad,
+               c.tube.end_rotational_stiffness_N_m_per_rad * c.tube.length_m / EI, EI);
+  }
   fmt::print(os, "support semi-axes      radial {:.4g} mm, circumferential {:.4g} mm, axial {:.4g} mm\n",
              1e3 * s.support.a_r_m, 1e3 * s.support.a_theta_m, 1e3 * s.support.a_z_m);
   fmt::print(os, "links                  {} (neighbours per particle {} to {}, mean {:.1f}, self included)\n",
