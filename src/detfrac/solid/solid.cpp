@@ -475,17 +475,6 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
   }
 }
 
-Eigen::Vector2d Solid::end_turn_rad(std::size_t end) const {
-  Eigen::Vector2d psi = Eigen::Vector2d::Zero();
-  if (end >= end_springs_.size()) return psi;
-  const auto& e = end_springs_[end];
-  for (std::size_t m = 0; m < e.particle.size(); ++m) {
-    const auto i = static_cast<std::size_t>(e.particle[m]);
-    psi += e.g[m] * (x_[i].z() - X_[i].z());
-  }
-  return psi;
-}
-
 double Solid::vent_factor(std::size_t inner_k, double t_s) const {
   if (vent_time_s_.empty() || !(t_s > vent_time_s_[inner_k])) return 1.0;
   return std::exp(-(t_s - vent_time_s_[inner_k]) / case_.load.venting_time_s);

@@ -97,9 +97,6 @@ class Solid {
   // over its column through the wall, over the members it still links to. Needs fracture attached.
   Eigen::Matrix3d criterion_stress(std::size_t i) const;
   double mass_kg() const;  // of the material (without the mass added by mass scaling)
-  // tube.ends = "spring": the turn (ψ_x, ψ_y) of end section 0 (upstream) or 1 (downstream), the slope of
-  // its axial displacement across the section; zero for other end conditions.
-  Eigen::Vector2d end_turn_rad(std::size_t end) const;
   // Mass added by selective mass scaling (time.max_step_reduction) so far, and on how many particles.
   double added_mass_kg() const { return added_mass_kg_; }
   std::int64_t mass_scaled_particles() const { return mass_scaled_; }
