@@ -166,14 +166,24 @@ TEST(Dynamic, CjTaylorLoadAtTheNotchStation) {
 }
 
 namespace {
+// The tube as a Timoshenko beam: exact area and second moment of its section, and the shear stiffness with
+// Cowper's coefficient of a thin circular tube, κ = 2(1 + ν)/(4 + 3ν) (J. Appl. Mech. 33, 1966).
+struct BeamSection {
+  double A, I, kGA;
+};
+BeamSection tube_section() {
+  const double A = std::numbers::pi * (kRo * kRo - kRi * kRi);
+  return {A, std::numbers::pi * (std::pow(kRo, 4) - std::pow(kRi, 4)) / 4,
+          2 * (1 + kNu) / (4 + 3 * kNu) * kE / (2 * (1 + kNu)) * A};
+}
+
 // The first bending mode of a pinned-pinned Timoshenko beam (Timoshenko 1921; the determinant of his two
 // equations for w = W sin kz, ψ = Ψ cos kz, k = π/L), for the tube's exact A and I and Cowper's shear
 // coefficient of a thin circular tube, κ = 2(1 + ν)/(4 + 3ν) (J. Appl. Mech. 33, 1966). For L = 0.2 m it is
 // 12 % below the Euler-Bernoulli (π/L)² √(EI/ρA), so the test tells the two apart.
 double timoshenko_pinned_hz(double L) {
-  const double A = std::numbers::pi * (kRo * kRo - kRi * kRi);
-  const double I = std::numbers::pi * (std::pow(kRo, 4) - std::pow(kRi, 4)) / 4;
-  const double kGA = 2 * (1 + kNu) / (4 + 3 * kNu) * kE / (2 * (1 + kNu)) * A, k = std::numbers::pi / L;
+  const auto [A, I, kGA] = tube_section();
+  const double k = std::numbers::pi / L;
   const double c2 = kRho * A * kRho * I;
   const double c1 = -(kGA * k * k * kRho * I + kRho * A * (kE * I * k * k + kGA));
   const double c0 = kGA * k * k * (kE * I * k * k + kGA) - kGA * k * kGA * k;
@@ -190,9 +200,8 @@ struct BeamMode {
   std::vector<double> w;
 };
 BeamMode timoshenko_spring_mode(double L, double K, int n) {
-  const double A = std::numbers::pi * (kRo * kRo - kRi * kRi);
-  const double I = std::numbers::pi * (std::pow(kRo, 4) - std::pow(kRi, 4)) / 4;
-  const double kGA = 2 * (1 + kNu) / (4 + 3 * kNu) * kE / (2 * (1 + kNu)) * A, h = L / n;
+  const auto [A, I, kGA] = tube_section();
+  const double h = L / n;
   const int dofs = 2 * (n + 1);  // (w, ψ) per node
   Eigen::MatrixXd Kg = Eigen::MatrixXd::Zero(dofs, dofs), Mg = Eigen::MatrixXd::Zero(dofs, dofs);
   for (int e = 0; e < n; ++e) {
