@@ -8,10 +8,11 @@ configuration), coloured by the time they broke, zoomed on the notch and one not
     /usr/bin/python3 scripts/validation/convergence_maps.py OUT_DIR [OUT_DIR ...] --out PNG [--until T_S]
                      [--columns N]
 
-Each panel is titled with its case, particle count, threshold factor (and end condition, unless clamped) and the
-crack numbers of chao_metrics.py at T_S (axial length past each notch end, circumferential extent; up / down), so
-the picture and the table read the same. With --columns the panels fill a grid row by row (N per row); panels of the same notch length share their
-z axis, and all share one colour scale.
+Each panel is titled with its case, particle count, threshold factor, G_c (and the end condition and step
+reduction, unless the shipped ones) and the crack numbers of chao_metrics.py at T_S (axial length past each notch
+end, circumferential extent; up / down), so the picture and the table read the same. With --columns the panels
+fill a grid row by row (N per row); panels of the same notch length share their z axis, and all share one colour
+scale.
 """
 import sys
 from pathlib import Path
@@ -28,16 +29,23 @@ import fracture  # noqa: E402
 from chao_metrics import metrics  # noqa: E402
 
 
-def ends_label(resolved):
-    """The end condition for a panel's title when it is not the default clamped one (runs that differ only
-    there would have the same title otherwise)."""
+def variant_label(resolved):
+    """The second line of a panel's title: the cohesive law's G_c, the end condition unless clamped, and the mass
+    scaling's step reduction unless 1 (runs that differ only there would have the same title otherwise)."""
+    parts = []
+    g_c = fracture.deck_value(resolved, "fracture", "energy")
+    if isinstance(g_c, float) and g_c > 0:
+        parts.append(f"G_c {g_c / 1e3:g} kJ/m²")
     ends = fracture.deck_value(resolved, "tube", "ends")
-    if ends in (None, "clamped"):
-        return ""
     if ends == "spring":
         stiffness = fracture.deck_value(resolved, "tube", "end_rotational_stiffness")
-        return f"\nspring ends, {stiffness / 1e3:g} kN m/rad"
-    return f"\n{ends} ends"
+        parts.append(f"spring ends, {stiffness / 1e3:g} kN m/rad")
+    elif ends not in (None, "clamped"):
+        parts.append(f"{ends} ends")
+    reduction = fracture.deck_value(resolved, "time", "max_step_reduction")
+    if isinstance(reduction, float) and reduction != 1.0:
+        parts.append(f"step shortened up to {reduction:g}x" if reduction < 1e8 else "no mass scaling")
+    return "\n" + ", ".join(parts) if parts else ""
 
 
 def main(argv):
@@ -95,7 +103,7 @@ def main(argv):
         resolved = (o / "resolved.toml").read_text()
         k = fracture.deck_value(resolved, "fracture", "threshold_factor")
         ax.set_title(f"{m['case']}, {m['nodes']:,} particles ({1e3 * info['spacing']:.2f} mm), k = {k:g}"
-                     f"{ends_label(resolved)}\n"
+                     f"{variant_label(resolved)}\n"
                      f"axial {1e3 * up['axial_length_m']:.0f} / {1e3 * dn['axial_length_m']:.0f} mm, "
                      f"{up['circumferential_extent_deg']:.0f} / {dn['circumferential_extent_deg']:.0f}°, {sev}",
                      fontsize=10)
@@ -104,8 +112,8 @@ def main(argv):
     if sc is not None:
         fig.colorbar(sc, ax=list(axes.flat), label="time the link broke (µs)", fraction=0.02, pad=0.01)
     t_lbl = f"links separated by t = {1e3 * until:.3g} ms" if until is not None else "links separated by the end"
-    # A panel title of three lines (with an end condition) would run into the figure's title at its default place.
-    three_lines = any(ends_label((o / "resolved.toml").read_text()) for o, _, _, _ in runs)
+    # A panel title of three lines (with its variant line) would run into the figure's title at its default place.
+    three_lines = any(variant_label((o / "resolved.toml").read_text()) for o, _, _, _ in runs)
     fig.suptitle(f"{t_lbl} (black bar: the notch; detonation left to right; "
                  "up / down: either side of the notch)", fontsize=11, y=1.04 if three_lines else 0.98)
     png.parent.mkdir(parents=True, exist_ok=True)
