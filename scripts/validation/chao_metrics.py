@@ -26,7 +26,9 @@ Definitions (in the reference configuration, angles from the notch line in [-180
     the severance happened within one output.interval before it); in brackets in the table, the ligament:
     the fewest particles whose removal would sever that side (summary.json ligament_particles_*), the same
     through the uncracked wall alone (cohesive ties ignored, ligament_unbroken_particles_*), of the value on
-    the uncracked tube (ligament_intact_particles_*).
+    the uncracked tube (ligament_intact_particles_*);
+  * remote cracks (JSON only): the clusters that touch no notch region, largest first, with their links, axial
+    range, circumferential extent and first break (end cracks, or cracks where the tube bends as a beam).
 """
 import json
 import math
@@ -59,6 +61,17 @@ def front_at_notch_s(summary, info, out):
     resolved = (out / "resolved.toml").read_text() if (out / "resolved.toml").exists() else ""
     u = fracture.deck_value(resolved, "load", "cj_speed")
     return info["zc"] / float(u) if isinstance(u, float) and u > 0 else None
+
+
+def remote_cracks(cm, th, lab, notch_clusters):
+    """The crack clusters that do not touch the notch region (cracks at a clamped end, or where the tube bends
+    as a beam), largest first: links, axial range, circumferential extent and first break of each."""
+    found = []
+    for c in np.setdiff1d(np.unique(lab), notch_clusters):
+        m = lab == c
+        found.append({"links": int(m.sum()), "z_min_m": float(cm["z"][m].min()), "z_max_m": float(cm["z"][m].max()),
+                      "circumferential_extent_deg": angular_extent_deg(th[m]), "first_break_s": float(cm["t"][m].min())})
+    return sorted(found, key=lambda r: -r["links"])
 
 
 def metrics(out, until_s=None):
@@ -103,6 +116,7 @@ def metrics(out, until_s=None):
         cm = {k: v[keep] for k, v in cm.items()}
         res["until_s"] = until_s
     z0, z1 = info["zc"] - 0.5 * info["ln"], info["zc"] + 0.5 * info["ln"]
+    res["remote_cracks"] = []
     for side in ("upstream", "downstream"):
         res[side] = {"axial_length_m": 0.0, "circumferential_extent_deg": 0.0, "branched": False,
                      "theta_min_deg": 0.0, "theta_max_deg": 0.0}
@@ -126,6 +140,7 @@ def metrics(out, until_s=None):
                 "theta_max_deg": float(ts.max()),
                 "branched": bool(ts.min() <= -BRANCH_DEG and ts.max() >= BRANCH_DEG),
             }
+        res["remote_cracks"] = remote_cracks(cm, th, lab, notch_clusters)
         for c in fr.get("cracks", []):
             if c.get("z_min_m", 1e9) <= z1 + support and c.get("z_max_m", -1e9) >= z0 - support:
                 speeds.append((c.get("links", 0), c.get("tip_speed_mean_low_m_s", 0.0),
