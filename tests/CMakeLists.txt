@@ -27,6 +27,10 @@ add_test(NAME coupled_venting
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_coupled.sh $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
 set_tests_properties(coupled_venting PROPERTIES LABELS verification COST 95)
 
+add_test(NAME thrown_flaps
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_thrown_flaps.sh $<TARGET_FILE:detfrac> ${PROJECT_SOURCE_DIR})
+set_tests_properties(thrown_flaps PROPERTIES LABELS verification COST 25)
+
 add_test(NAME deck_doc_in_sync
   COMMAND bash -c "$<TARGET_FILE:detfrac> deck-doc | diff -u ${PROJECT_SOURCE_DIR}/docs/deck.md - && echo 'docs/deck.md matches the schema'")
 set_tests_properties(deck_doc_in_sync PROPERTIES LABELS unit)

@@ -321,6 +321,27 @@ struct SeveranceTimes {
   std::vector<std::int32_t> back;
 };
 
+// How far the wall has been thrown radially outward (distance from the tube's axis now less that in the
+// reference configuration): the largest such motion, and how many particles moved out farther than the
+// tube's inner radius. The rigid-tube load (load.venting = "none") presses on a flap with the bore's pressure
+// however far it has opened, where a real tube's gas escapes through the cracks; a flap thrown farther than
+// the radius has left the bore that pressure belongs to (docs/validation.md, "What shreds the flaps late").
+struct OutwardMotion {
+  double max_m = 0;
+  std::int64_t beyond_inner_radius = 0;
+};
+OutwardMotion outward_motion(const solid::Solid& sol, double inner_radius_m) {
+  OutwardMotion m;
+  const auto& x = sol.position();
+  const auto& X = sol.reference();
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double out_m = std::hypot(x[i].x(), x[i].y()) - std::hypot(X[i].x(), X[i].y());
+    m.max_m = std::max(m.max_m, out_m);
+    if (out_m > inner_radius_m) ++m.beyond_inner_radius;
+  }
+  return m;
+}
+
 void add_fracture_summary(const Case& c, const FractureModel& f, const solid::Solid& sol, const Setup& s,
                           const SeveranceTimes& sev, nlohmann::ordered_json& fj,
                           const fs::path& ligament_csv) {
@@ -364,6 +385,9 @@ void add_fracture_summary(const Case& c, const FractureModel& f, const solid::So
   fj["free_particles"] = br.free_particles();
   fj["rebuilt_rows"] = br.rebuilt_rows_total();
   fj["released_stored_energy_J"] = sol.energies().fracture_J;
+  const OutwardMotion out = outward_motion(sol, c.tube.inner_radius_m);
+  fj["max_outward_displacement_m"] = out.max_m;
+  fj["particles_beyond_inner_radius"] = out.beyond_inner_radius;
   if (f.cohesive) {
     auto& cj = fj["cohesive"];
     cj["energy_J_m2"] = f.cohesive->energy_J_m2();
@@ -910,6 +934,16 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   spdlog::info("{} steps, node-steps/s = {:.4g}, energy balance error max {:.2e}", sol.steps(),
                node_steps_per_s, energy_error_max);
   spdlog::info("results in {}", fs::absolute(opt.out_dir).lexically_normal().string());
+  if (fracture.breaker && c.load.source != LoadSource::none && c.load.venting == Venting::none) {
+    const OutwardMotion out = outward_motion(sol, c.tube.inner_radius_m);
+    if (out.beyond_inner_radius > 0)
+      spdlog::warn(
+          "{} particles moved outward farther than the tube's inner radius ({:.3g} mm), up to {:.3g} mm, "
+          "still under the bore's pressure: load.venting = \"none\" never relieves it, so after the cracks "
+          "open the flaps are over-driven and the crack lengths are an upper bound (docs/validation.md, "
+          "\"What shreds the flaps late\"); load.venting = \"coupled\" vents the gas through the cracks",
+          out.beyond_inner_radius, 1e3 * c.tube.inner_radius_m, 1e3 * out.max_m);
+  }
   if (!failure.empty()) {
     spdlog::error("{}", failure);
     spdlog::error("the last good state was written as the last snapshot of particles.pvd");

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# test_thrown_flaps.sh — the thrown-flap figures of summary.json (fracture.max_outward_displacement_m,
+# fracture.particles_beyond_inner_radius; run/pipeline.cpp outward_motion) and the warning that the rigid-tube
+# load over-drives them (docs/validation.md, "What shreds the flaps late"):
+#  * a short notched Al tube (inner radius 5 mm, 30 mm long, an 8 mm notch) under a static 20 MPa, threshold
+#    σ0, no venting: the notch opens and its flaps, pressed by p/(ρ h) ≈ 8e6 m/s², fly out farther than the
+#    radius within 60 µs. The summary's figures must equal those computed independently from the last
+#    snapshot's positions and displacements (scripts/plots/detfrac_vtu.py; float32 fields, so within 1 µm),
+#    and the log must warn;
+#  * the same run stopped at 20 µs, before any flap has gone that far: no particle beyond, no warning;
+#  * the same to 60 µs with load.venting = "exponential": the figures are reported, and no warning (the load
+#    is relieved; that the relief is right is the venting tests' business).
+# Usage: test_thrown_flaps.sh <detfrac binary> <source dir>
+set -u
+bin=$(realpath "$1")
+src=$(realpath "$2")
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+cd "$work"
+export DETFRAC_NO_PICTURES=1
+fail=0
+printf '[case]\nname = "flap"\n' > flap.toml
+S=(--threads 1 --set 'tube.inner_radius="5 mm"' --set 'tube.length="30 mm"' --set 'notch.z_center="15 mm"'
+   --set 'notch.length="8 mm"' --set 'particles.spacing="1 mm"' --set 'load.source="static"'
+   --set 'load.pressure="20 MPa"' --set fracture.enabled=true --set fracture.threshold_factor=1
+   --set 'output.interval="10 us"' --set 'probe=[]')
+run() { "$bin" run flap.toml "${S[@]}" "$@" >log.txt 2>&1; }
+check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; cat log.txt; fail=1; fi; }
+field() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['fracture'][sys.argv[2]])" "$1" "$2"; }
+# The figures from the last snapshot, independently of the C++: max outward motion (m) and the count beyond R_i.
+from_vtu() {
+  /usr/bin/python3 - "$1" "$src" <<'EOF'
+import sys
+from pathlib import Path
+import numpy as np
+sys.path.insert(0, str(Path(sys.argv[2]) / "scripts" / "plots"))
+from detfrac_vtu import read_pvd, read_vtu
+v = read_vtu(read_pvd(Path(sys.argv[1]) / "particles.pvd")[-1][1])
+x = v["points"].astype(float)
+X = x - v["fields"]["displacement"].astype(float)
+out = np.hypot(x[:, 0], x[:, 1]) - np.hypot(X[:, 0], X[:, 1])
+print(f"{out.max():.9g} {(out > 5e-3).sum()}")
+EOF
+}
+near() { /usr/bin/python3 -c "import sys; sys.exit(not abs(float(sys.argv[1]) - float(sys.argv[2])) <= float(sys.argv[3]))" "$@"; }
+
+run --out thrown --set 'time.end="60 us"'; check '[ $? -eq 0 ]' "rigid load to 60 us"
+read -r vmax vcount <<<"$(from_vtu thrown)"
+smax=$(field thrown/summary.json max_outward_displacement_m)
+scount=$(field thrown/summary.json particles_beyond_inner_radius)
+check "[ '$scount' -gt 0 ] 2>/dev/null" "flaps thrown beyond the 5 mm radius ($scount particles, up to $smax m)"
+check "near '$smax' '$vmax' 1e-6" "max outward motion $smax m equals the snapshot's $vmax m"
+# a particle within float32 rounding of the radius may fall either side
+check "near '$scount' '$vcount' 1" "particles beyond the radius: summary $scount, snapshot $vcount"
+check 'grep -q "moved outward farther than the tube.s inner radius" log.txt' "the log warns that the rigid load over-drives the flaps"
+
+run --out early --set 'time.end="20 us"'; check '[ $? -eq 0 ]' "rigid load to 20 us"
+check "[ \"\$(field early/summary.json particles_beyond_inner_radius)\" = 0 ]" "nothing beyond the radius by 20 us"
+check '! grep -q "moved outward farther" log.txt' "no warning by 20 us"
+
+run --out vented --set 'time.end="60 us"' --set 'load.venting="exponential"' --set 'load.venting_time="2 us"'
+check '[ $? -eq 0 ]' "vented load to 60 us"
+check "near \"\$(field vented/summary.json max_outward_displacement_m)\" \"\$(from_vtu vented | cut -d' ' -f1)\" 1e-6" \
+  "vented run: the figure is reported ($(field vented/summary.json max_outward_displacement_m) m)"
+check '! grep -q "moved outward farther" log.txt' "vented run: no warning"
+exit $fail
