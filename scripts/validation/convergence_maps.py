@@ -30,12 +30,19 @@ from chao_metrics import metrics  # noqa: E402
 
 
 def variant_label(resolved):
-    """The second line of a panel's title: the cohesive law's G_c, the end condition unless clamped, and the mass
-    scaling's step reduction unless 1 (runs that differ only there would have the same title otherwise)."""
+    """The second line of a panel's title: the cohesive law's G_c, the venting unless none, the end condition unless
+    clamped, and the mass scaling's step reduction unless 1 (runs that differ only there would have the same title
+    otherwise)."""
     parts = []
     g_c = fracture.deck_value(resolved, "fracture", "energy")
     if isinstance(g_c, float) and g_c > 0:
         parts.append(f"G_c {g_c / 1e3:g} kJ/m²")
+    venting = fracture.deck_value(resolved, "load", "venting")
+    if venting == "coupled":
+        c_d = fracture.deck_value(resolved, "load", "discharge_coefficient")
+        parts.append(f"vented, C_d {c_d:g}" if isinstance(c_d, float) else "vented")
+    elif venting not in (None, "none"):
+        parts.append(f"{venting} venting")
     ends = fracture.deck_value(resolved, "tube", "ends")
     if ends == "spring":
         stiffness = fracture.deck_value(resolved, "tube", "end_rotational_stiffness")
