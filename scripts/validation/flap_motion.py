@@ -99,7 +99,7 @@ def run(out, times, near_m, outward_m):
         fig["v_free_m_s"] = (free_flap_speed(probe[0], probe[1], t_open, t, rho, info["h"])
                              if probe is not None and t_open is not None else math.nan)
         rows.append(fig)
-    return info["case"], rows
+    return rows
 
 
 def main(argv):
@@ -119,8 +119,7 @@ def main(argv):
         print("| " + " | ".join(head) + " |")
         print("|" + "---|" * len(head))
     for out in a.out:
-        case, rows = run(out, times, a.near * 1e-3, a.outward * 1e-3)
-        for r in rows:
+        for r in run(out, times, a.near * 1e-3, a.outward * 1e-3):
             cells = (out.name, f"{r['time_s'] * 1e3:.3f}", f"{r['ke_share_near']:.2f}",
                      f"{100 * r['moved_fraction']:.1f} %", f"{1e3 * r['max_outward_m']:.0f}",
                      f"{r['median_speed_moved_m_s']:.0f} / {r['max_speed_m_s']:.0f}", f"{r['v_free_m_s']:.0f}")

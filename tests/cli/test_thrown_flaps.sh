@@ -5,8 +5,8 @@
 #  * a short notched Al tube (inner radius 5 mm, 30 mm long, an 8 mm notch) under a static 20 MPa, threshold
 #    σ0, no venting: the notch opens and its flaps, pressed by p/(ρ h) ≈ 8e6 m/s², fly out farther than the
 #    radius within 60 µs. The summary's figures must equal those computed independently from the last
-#    snapshot's positions and displacements (scripts/plots/detfrac_vtu.py; float32 fields, so within 1 µm),
-#    and the log must warn;
+#    snapshot's positions and displacements (scripts/plots/detfrac_vtu.py and flap_motion.py; float32 fields,
+#    so within 1 µm), and the log must warn;
 #  * the same run stopped at 20 µs, before any flap has gone that far: no particle beyond, no warning;
 #  * the same to 60 µs with load.venting = "exponential": the figures are reported, and no warning (the load
 #    is relieved; that the relief is right is the venting tests' business).
@@ -26,19 +26,19 @@ S=(--threads 1 --set 'tube.inner_radius="5 mm"' --set 'tube.length="30 mm"' --se
 run() { "$bin" run flap.toml "${S[@]}" "$@" >log.txt 2>&1; }
 check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; cat log.txt; fail=1; fi; }
 field() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['fracture'][sys.argv[2]])" "$1" "$2"; }
-# The figures from the last snapshot, independently of the C++: max outward motion (m) and the count beyond R_i.
+# The figures from the last snapshot, independently of the C++ (flap_motion.py's snapshot_figures on the VTU
+# reader): max outward motion (m) and the count beyond R_i = 5 mm.
 from_vtu() {
   /usr/bin/python3 - "$1" "$src" <<'EOF'
 import sys
 from pathlib import Path
-import numpy as np
 sys.path.insert(0, str(Path(sys.argv[2]) / "scripts" / "plots"))
+sys.path.insert(0, str(Path(sys.argv[2]) / "scripts" / "validation"))
 from detfrac_vtu import read_pvd, read_vtu
+from flap_motion import snapshot_figures
 v = read_vtu(read_pvd(Path(sys.argv[1]) / "particles.pvd")[-1][1])
-x = v["points"].astype(float)
-X = x - v["fields"]["displacement"].astype(float)
-out = np.hypot(x[:, 0], x[:, 1]) - np.hypot(X[:, 0], X[:, 1])
-print(f"{out.max():.9g} {(out > 5e-3).sum()}")
+fig = snapshot_figures(v, 0.0, 1.0, 5e-3)
+print(f"{fig['max_outward_m']:.9g} {round(fig['moved_fraction'] * v['n'])}")
 EOF
 }
 near() { /usr/bin/python3 -c "import sys; sys.exit(not abs(float(sys.argv[1]) - float(sys.argv[2])) <= float(sys.argv[3]))" "$@"; }

@@ -343,7 +343,7 @@ OutwardMotion outward_motion(const solid::Solid& sol, double inner_radius_m) {
 }
 
 void add_fracture_summary(const Case& c, const FractureModel& f, const solid::Solid& sol, const Setup& s,
-                          const SeveranceTimes& sev, nlohmann::ordered_json& fj,
+                          const SeveranceTimes& sev, const OutwardMotion& out, nlohmann::ordered_json& fj,
                           const fs::path& ligament_csv) {
   const auto& br = *f.breaker;
   double first = std::numeric_limits<double>::infinity();
@@ -385,7 +385,6 @@ void add_fracture_summary(const Case& c, const FractureModel& f, const solid::So
   fj["free_particles"] = br.free_particles();
   fj["rebuilt_rows"] = br.rebuilt_rows_total();
   fj["released_stored_energy_J"] = sol.energies().fracture_J;
-  const OutwardMotion out = outward_motion(sol, c.tube.inner_radius_m);
   fj["max_outward_displacement_m"] = out.max_m;
   fj["particles_beyond_inner_radius"] = out.beyond_inner_radius;
   if (f.cohesive) {
@@ -918,8 +917,10 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     vj["max_open_area_m2"] = coupled->max_open_area_m2();
     vj["gas_steps"] = coupled->gas_steps();
   }
+  const OutwardMotion outward = outward_motion(sol, c.tube.inner_radius_m);
   if (fracture.breaker)
-    add_fracture_summary(c, fracture, sol, s, severance, j["fracture"], opt.out_dir / "ligament.csv");
+    add_fracture_summary(c, fracture, sol, s, severance, outward, j["fracture"],
+                         opt.out_dir / "ligament.csv");
   auto& tj = j["timers_s"];
   for (const auto& name : timers.names()) tj[name] = timers.seconds(name);
   io::write_text_file(opt.out_dir / "summary.json", j.dump(2) + "\n");
@@ -934,15 +935,14 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   spdlog::info("{} steps, node-steps/s = {:.4g}, energy balance error max {:.2e}", sol.steps(),
                node_steps_per_s, energy_error_max);
   spdlog::info("results in {}", fs::absolute(opt.out_dir).lexically_normal().string());
-  if (fracture.breaker && c.load.source != LoadSource::none && c.load.venting == Venting::none) {
-    const OutwardMotion out = outward_motion(sol, c.tube.inner_radius_m);
-    if (out.beyond_inner_radius > 0)
-      spdlog::warn(
-          "{} particles moved outward farther than the tube's inner radius ({:.3g} mm), up to {:.3g} mm, "
-          "still under the bore's pressure: load.venting = \"none\" never relieves it, so after the cracks "
-          "open the flaps are over-driven and the crack lengths are an upper bound (docs/validation.md, "
-          "\"What shreds the flaps late\"); load.venting = \"coupled\" vents the gas through the cracks",
-          out.beyond_inner_radius, 1e3 * c.tube.inner_radius_m, 1e3 * out.max_m);
+  if (fracture.breaker && c.load.source != LoadSource::none && c.load.venting == Venting::none &&
+      outward.beyond_inner_radius > 0) {
+    spdlog::warn(
+        "{} particles moved outward farther than the tube's inner radius ({:.3g} mm), up to {:.3g} mm, "
+        "still under the bore's pressure: load.venting = \"none\" never relieves it, so after the cracks "
+        "open the flaps are over-driven and the crack lengths are an upper bound (docs/validation.md, "
+        "\"What shreds the flaps late\"); load.venting = \"coupled\" vents the gas through the cracks",
+        outward.beyond_inner_radius, 1e3 * c.tube.inner_radius_m, 1e3 * outward.max_m);
   }
   if (!failure.empty()) {
     spdlog::error("{}", failure);
