@@ -6,7 +6,12 @@
 #    σ0, no venting: the notch opens and its flaps, pressed by p/(ρ h) ≈ 8e6 m/s², fly out farther than the
 #    radius within 60 µs. The summary's figures must equal those computed independently from the last
 #    snapshot's positions and displacements (scripts/plots/detfrac_vtu.py and flap_motion.py; float32 fields,
-#    so within 1 µm), and the log must warn;
+#    so within 1 µm), and the log must warn. The tube (the default elastic material) ends in fragments, so the
+#    run also checks the energy bookkeeping of erosion and cutting loose: the balance KE + U + released +
+#    mass-scaling work = W_ext closes to the leapfrog's error (max relative 1e-2; it was 14.5 when a fragment
+#    eroded after it had been screened booked a ψ it never stored), and the stored plus released energy equals
+#    the work the stresses did, U + released = Σ V ∫ P : dF (an identity for a hyperelastic material, up to
+#    the trapezoid's error: within 0.1 %);
 #  * the same run stopped at 20 µs, before any flap has gone that far: no particle beyond, no warning;
 #  * the same to 60 µs with load.venting = "exponential": the figures are reported, and no warning (the load
 #    is relieved; that the relief is right is the venting tests' business).
@@ -52,6 +57,19 @@ check "near '$smax' '$vmax' 1e-6" "max outward motion $smax m equals the snapsho
 # a particle within float32 rounding of the radius may fall either side
 check "near '$scount' '$vcount' 1" "particles beyond the radius: summary $scount, snapshot $vcount"
 check 'grep -q "moved outward farther than the tube.s inner radius" log.txt' "the log warns that the rigid load over-drives the flaps"
+emax=$(/usr/bin/python3 -c "import json; print(json.load(open('thrown/summary.json'))['solid']['energy_error_max'])")
+check "near '$emax' 0 1e-2" "energy balance of the fragmenting tube closes (max relative error $emax)"
+read -r stored work <<<"$(/usr/bin/python3 - thrown <<'EOF'
+import csv, json, sys
+from pathlib import Path
+d = Path(sys.argv[1])
+last = list(csv.DictReader(open(d / "history.csv")))[-1]
+released = json.load(open(d / "summary.json"))["fracture"]["released_stored_energy_J"]
+print(float(last["strain_energy_J"]) + released, last["stress_work_J"])
+EOF
+)"
+check "near '$stored' '$work' $(/usr/bin/python3 -c "print(1e-3 * abs(float('$work')))")" \
+  "stored + released energy $stored J equals the stress work $work J"
 
 run --out early --set 'time.end="20 us"'; check '[ $? -eq 0 ]' "rigid load to 20 us"
 check "[ \"\$(field early/summary.json particles_beyond_inner_radius)\" = 0 ]" "nothing beyond the radius by 20 us"

@@ -342,7 +342,11 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
           eroded_[i] = 1;  // a fragment from now on
           screen_[i] = 2;
           ++eroded_now;
-          eroded_J += volume_[i] * psi;  // its stored energy leaves the body: released, like broken links'
+          // Its stored energy leaves the body: released, like broken links'. A fragment already waiting to be
+          // cut loose (screen 2) carried none: its energy was released when it was screened, and its ψ(F)
+          // here, at a kinematic F its neighbours no longer describe, was never in the stored energy (booking
+          // it gave an elastic tube in fragments 519 J of fracture energy from 36 J of load work).
+          if (screen_[i] != 2) eroded_J += volume_[i] * psi;
           P.setZero();
           psi = 0;
         } else if (breaker_ && screen_[i] == 2) {
