@@ -21,10 +21,14 @@ from detfrac_vtu import read_pvd, read_vtu  # noqa: E402
 
 
 def main(argv):
-    if not argv:
+    if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
-        return 2
+        return 0 if argv else 2
     out = Path(argv[0])
+    if not (out / "particles.pvd").is_file():
+        print(f"notch_stress.py: {out / 'particles.pvd'} not found: OUT_DIR must be a detfrac run's output "
+              "directory", file=sys.stderr)
+        return 2
     window_m = float(argv[argv.index("--window") + 1]) * 1e-3 if "--window" in argv else 0.02
     info = fracture.run_info(out)
     zc, half = info["zc"], 0.5 * info["ln"]
