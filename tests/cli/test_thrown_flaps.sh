@@ -30,7 +30,8 @@ S=(--threads 1 --set 'tube.inner_radius="5 mm"' --set 'tube.length="30 mm"' --se
    --set 'output.interval="10 us"' --set 'probe=[]')
 run() { "$bin" run flap.toml "${S[@]}" "$@" >log.txt 2>&1; }
 check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; cat log.txt; fail=1; fi; }
-field() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['fracture'][sys.argv[2]])" "$1" "$2"; }
+# field SUMMARY KEY [SECTION]: summary.json's SECTION.KEY (SECTION fracture unless given)
+field() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[3]][sys.argv[2]])" "$1" "$2" "${3:-fracture}"; }
 # The figures from the last snapshot, independently of the C++ (flap_motion.py's snapshot_figures on the VTU
 # reader): max outward motion (m) and the count beyond R_i = 5 mm.
 from_vtu() {
@@ -57,15 +58,14 @@ check "near '$smax' '$vmax' 1e-6" "max outward motion $smax m equals the snapsho
 # a particle within float32 rounding of the radius may fall either side
 check "near '$scount' '$vcount' 1" "particles beyond the radius: summary $scount, snapshot $vcount"
 check 'grep -q "moved outward farther than the tube.s inner radius" log.txt' "the log warns that the rigid load over-drives the flaps"
-emax=$(/usr/bin/python3 -c "import json; print(json.load(open('thrown/summary.json'))['solid']['energy_error_max'])")
+emax=$(field thrown/summary.json energy_error_max solid)
 check "near '$emax' 0 1e-2" "energy balance of the fragmenting tube closes (max relative error $emax)"
-read -r stored work <<<"$(/usr/bin/python3 - thrown <<'EOF'
-import csv, json, sys
+read -r stored work <<<"$(/usr/bin/python3 - thrown "$(field thrown/summary.json released_stored_energy_J)" <<'EOF'
+import csv, sys
 from pathlib import Path
 d = Path(sys.argv[1])
 last = list(csv.DictReader(open(d / "history.csv")))[-1]
-released = json.load(open(d / "summary.json"))["fracture"]["released_stored_energy_J"]
-print(float(last["strain_energy_J"]) + released, last["stress_work_J"])
+print(float(last["strain_energy_J"]) + float(sys.argv[2]), last["stress_work_J"])
 EOF
 )"
 check "near '$stored' '$work' $(/usr/bin/python3 -c "print(1e-3 * abs(float('$work')))")" \
