@@ -10,8 +10,8 @@ after the front passed the notch; the mean tip speeds; the wall time and node-st
 
 Reads each OUT_DIR's resolved.toml, summary.json and crack_map.csv (detfrac run). Prints one line per run, or
 a Markdown table with --markdown; --json writes the numbers of every run to FILE. --until T_S counts only the
-links separated by T_S seconds (the crack numbers of an earlier moment of the same run; the severance flags
-and tip speeds stay those of the run's end).
+links separated by T_S seconds (the crack numbers of an earlier moment of the same run; the severance flags,
+the ligaments and the tip speeds stay those of the run's end, since summary.json holds them only for the end).
 
 Definitions (in the reference configuration, angles from the notch line in [-180, 180)):
   * the crack of a side: the broken links beyond that notch end (z below the notch start, or above its
