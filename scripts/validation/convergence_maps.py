@@ -34,6 +34,12 @@ def variant_label(resolved):
     clamped, and the mass scaling's step reduction unless 1 (runs that differ only there would have the same title
     otherwise)."""
     parts = []
+    # The fill pressure of whichever load the run used (the gas run's, or the CJ-Taylor formula's), unless the
+    # shipped 180 kPa: the load amplitude study runs the same set at 120-150 kPa.
+    section = "gas" if fracture.deck_value(resolved, "load", "source") == "gas" else "load"
+    p0 = fracture.deck_value(resolved, section, "initial_pressure")
+    if isinstance(p0, float) and abs(p0 - 180e3) > 1.0:
+        parts.append(f"P0 {p0 / 1e3:g} kPa")
     g_c = fracture.deck_value(resolved, "fracture", "energy")
     if isinstance(g_c, float) and g_c > 0:
         parts.append(f"G_c {g_c / 1e3:g} kJ/m²")
@@ -87,7 +93,7 @@ def main(argv):
         vmax = vmin + 1
     ncol = columns or len(runs)
     nrow = -(-len(runs) // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol + 1.2, 5.2 * nrow), sharey=True, squeeze=False)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.8 * ncol + 1.2, 5.2 * nrow), sharey=True, squeeze=False)
     if nrow > 1:
         fig.subplots_adjust(hspace=0.38)
     for ax in axes.flat[len(runs):]:
@@ -107,22 +113,27 @@ def main(argv):
         ax.set_xlabel("z (mm)")
         up, dn = m["upstream"], m["downstream"]
         sev = "/".join("severed" if m[f"severed_{s}"] else "–" for s in ("upstream", "downstream"))
+        # Runs of one picture may have ended at different times; the panel says which moment it shows.
+        t_panel_s = until if until is not None else m["t_end_s"]
         resolved = (o / "resolved.toml").read_text()
         k = fracture.deck_value(resolved, "fracture", "threshold_factor")
         ax.set_title(f"{m['case']}, {m['nodes']:,} particles ({1e3 * info['spacing']:.2f} mm), k = {k:g}"
                      f"{variant_label(resolved)}\n"
                      f"axial {1e3 * up['axial_length_m']:.0f} / {1e3 * dn['axial_length_m']:.0f} mm, "
-                     f"{up['circumferential_extent_deg']:.0f} / {dn['circumferential_extent_deg']:.0f}°, {sev}",
+                     f"{up['circumferential_extent_deg']:.0f} / {dn['circumferential_extent_deg']:.0f}°, {sev}"
+                     + (f", {1e3 * t_panel_s:.2f} ms" if t_panel_s is not None else ""),
                      fontsize=10)
     for row in axes:
         row[0].set_ylabel("θ − θ_notch (deg)")
     if sc is not None:
         fig.colorbar(sc, ax=list(axes.flat), label="time the link broke (µs)", fraction=0.02, pad=0.01)
     t_lbl = f"links separated by t = {1e3 * until:.3g} ms" if until is not None else "links separated by the end"
-    # A panel title of three lines (with its variant line) would run into the figure's title at its default place.
+    # A panel title of three lines (with its variant line) would run into the figure's title at its default place:
+    # lift it by the height of three title lines (about 0.8 in) over the top row.
     three_lines = any(variant_label((o / "resolved.toml").read_text()) for o, _, _, _ in runs)
+    fig_h_in = fig.get_size_inches()[1]
     fig.suptitle(f"{t_lbl} (black bar: the notch; detonation left to right; "
-                 "up / down: either side of the notch)", fontsize=11, y=1.04 if three_lines else 0.98)
+                 "up / down: either side of the notch)", fontsize=11, y=fig.subplotpars.top + 0.8 / fig_h_in if three_lines else 0.98)
     png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(png, dpi=110, bbox_inches="tight")
     print(png)
