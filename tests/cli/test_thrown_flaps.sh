@@ -14,7 +14,9 @@
 #    the trapezoid's error: within 0.1 %);
 #  * the same run stopped at 20 µs, before any flap has gone that far: no particle beyond, no warning;
 #  * the same to 60 µs with load.venting = "exponential": the figures are reported, and no warning (the load
-#    is relieved; that the relief is right is the venting tests' business).
+#    is relieved; that the relief is right is the venting tests' business);
+#  * the same with load.flap_release_distance = 5 mm: no warning, and less load work than the rigid run's
+#    (the release's own figures are checked against a closed form in Load.FlapRelease*).
 # Usage: test_thrown_flaps.sh <detfrac binary> <source dir>
 set -u
 bin=$(realpath "$1")
@@ -80,4 +82,14 @@ check '[ $? -eq 0 ]' "vented load to 60 us"
 check "near \"\$(field vented/summary.json max_outward_displacement_m)\" \"\$(from_vtu vented | cut -d' ' -f1)\" 1e-6" \
   "vented run: the figure is reported ($(field vented/summary.json max_outward_displacement_m) m)"
 check '! grep -q "moved outward farther" log.txt' "vented run: no warning"
+
+# The rigid load letting go of wall thrown out of the bore: no warning, and less work done on the tube than
+# by the load that follows the flaps out (the same path to the first 2.5 mm of outward motion, none beyond 5).
+run --out released --set 'time.end="60 us"' --set 'load.flap_release_distance="5 mm"'
+check '[ $? -eq 0 ]' "released load to 60 us"
+check '! grep -q "moved outward farther" log.txt' "released load: no warning"
+last_work() { /usr/bin/python3 -c "import csv,sys; print(list(csv.DictReader(open(sys.argv[1])))[-1]['external_work_J'])" "$1/history.csv"; }
+w_rigid=$(last_work thrown); w_released=$(last_work released)
+check "/usr/bin/python3 -c 'import sys; sys.exit(not 0 < $w_released < $w_rigid)'" \
+  "the released load does less work ($w_released J) than the one that follows the flaps ($w_rigid J)"
 exit $fail

@@ -9,7 +9,13 @@
 //  * the tube as a beam: a pinned 0.2 m tube swings sideways at the first frequency of a pinned-pinned
 //    Timoshenko beam (Cowper's shear coefficient), a clamped one far faster; with rotational springs on
 //    its end sections (tube.ends = "spring") at the frequency of a Timoshenko beam with those springs,
-//    from a 1D finite-element eigen-solve that is itself checked here against the pinned closed form.
+//    from a 1D finite-element eigen-solve that is itself checked here against the pinned closed form;
+//  * the pressure letting go of a wall thrown out of the bore (load.flap_release_distance d): a free tube of
+//    a soft Neo-Hookean with ν = 0 (so P_zz = μ(λ_z − 1/λ_z) = 0 keeps its length) blown out by a static
+//    pressure p. The follower load's area grows as (R_i + δ)/R_i, so the work it has done when the inner
+//    surface has moved out by δ is the potential Φ(δ) = p A [I0(δ) + I1(δ)/R_i], I0 = ∫ w, I1 = ∫ δ' w,
+//    w the release factor (1 to d/2, linear to 0 at d): whatever path δ(t) took, and constant once every
+//    particle is beyond d. Checked with d = 0 (w = 1) too, which fixes what the discretisation alone gives.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -335,4 +341,78 @@ TEST(Dynamic, SpringEndedTubeSwingsAtTheSpringBeamsFrequency) {
   char text[32];
   std::snprintf(text, sizeof text, "%.3e", balance);
   RecordProperty("energy_balance_error", text);
+}
+
+namespace {
+// ∫0^δ w and ∫0^δ δ' w dδ' for the release factor w = 1 (δ ≤ d/2), 2(d − δ)/d (d/2 < δ ≤ d), 0 beyond; d = 0:
+// w = 1 everywhere.
+std::pair<double, double> release_integrals(double delta, double d) {
+  if (!(d > 0) || delta <= 0.5 * d) return {delta, 0.5 * delta * delta};
+  const double a = std::min(delta, d), h = 0.5 * d;
+  const double i0 = h + (2 / d) * (d * (a - h) - 0.5 * (a * a - h * h));
+  const double i1 = 0.5 * h * h + (2 / d) * (0.5 * d * (a * a - h * h) - (a * a * a - h * h * h) / 3);
+  return {i0, i1};
+}
+
+struct ReleaseRun {
+  double worst_rel = 0;        // largest |W_ext − Φ| / Φ over the samples with δ > 0.5 mm
+  double delta_max_m = 0;      // largest mean outward motion of the inner surface
+  double w_at_release = 0;     // W_ext when the last inner particle passed d (0 when none did)
+  double w_end = 0;            // W_ext at the end
+  double delta_min_end_m = 0;  // smallest outward motion of an inner particle at the end
+};
+
+ReleaseRun blow_out(const std::string& release) {
+  Sim sim({"tube.length=\"15 mm\"", "tube.ends=\"free\"", "notch.enabled=false",
+           "particles.spacing=\"1.5 mm\"", "material.youngs_modulus=\"100 MPa\"", "material.poisson_ratio=0",
+           "load.source=\"static\"", "load.pressure=\"3.378 MPa\"", "load.ramp=\"0 s\"",
+           "time.end=\"120 us\"", "load.flap_release_distance=" + release, "probe=[]"});
+  const double p = 3.378e6, d = sim.c().load.flap_release_distance_m;
+  const auto& tube = sim.setup.tube;
+  ReleaseRun r;
+  bool released = false;
+  while (sim.solid->time_s() < sim.c().time.end_s - 1e-12) {
+    sim.solid->step(sim.timers);
+    const auto& x = sim.solid->position();
+    double phi = 0, mean = 0, lowest = 1e9;
+    for (std::size_t k = 0; k < tube.inner.size(); ++k) {
+      const auto i = static_cast<std::size_t>(tube.inner[k]);
+      const auto& X = tube.position_m[i];
+      const double r0 = std::hypot(X.x(), X.y()), delta = std::hypot(x[i].x(), x[i].y()) - r0;
+      const auto [i0, i1] = release_integrals(delta, d);
+      phi += p * tube.inner_area_m2[k] * (i0 + i1 / r0);
+      mean += delta;
+      lowest = std::min(lowest, delta);
+    }
+    mean /= static_cast<double>(tube.inner.size());
+    const double w = sim.solid->energies().external_work_J;
+    if (mean > 0.5e-3) r.worst_rel = std::max(r.worst_rel, std::abs(w - phi) / phi);
+    r.delta_max_m = std::max(r.delta_max_m, mean);
+    if (d > 0 && !released && lowest > d) {
+      released = true;
+      r.w_at_release = w;
+    }
+    r.w_end = w;
+    r.delta_min_end_m = lowest;
+  }
+  return r;
+}
+}  // namespace
+
+TEST(Load, FlapReleaseWorkIsThePotentialOfTheTaper) {
+  const ReleaseRun off = blow_out("\"0 m\""), on = blow_out("\"4 mm\"");
+  // The work of the follower pressure on the MLS kinematics against the closed form, no release: what the
+  // discretisation and the leapfrog leave (the MLS F at the inner surface, λ_z of the discrete wall).
+  EXPECT_LT(off.worst_rel, 1e-3) << "W_ext against p A (δ + δ²/2R), no release";
+  // With the release the tube must get past d, and the work must follow Φ as closely as without it.
+  ASSERT_GT(on.delta_min_end_m, 4e-3)
+      << "the tube did not get past the release distance (max mean δ " << on.delta_max_m << " m)";
+  EXPECT_LT(on.worst_rel, 1e-3) << "W_ext against Φ(δ) of the linear taper";
+  // Beyond d no pressure acts: the work stands still, to rounding.
+  ASSERT_GT(on.w_at_release, 0.0);
+  EXPECT_LT(std::abs(on.w_end - on.w_at_release), 1e-9 * on.w_at_release);
+  RecordProperty("flap_release_work_rel_error", std::to_string(on.worst_rel));
+  RecordProperty("no_release_work_rel_error", std::to_string(off.worst_rel));
+  std::printf("flap release: W_ext vs Φ(δ) worst %.2e (no release %.2e); max mean δ %.2f mm, W %.4g J\n",
+              on.worst_rel, off.worst_rel, 1e3 * on.delta_max_m, on.w_end);
 }

@@ -93,7 +93,8 @@ struct Case {
     std::string file;
     Venting venting;
     double venting_time_s, venting_distance_m;
-    double discharge_coefficient;  // venting = coupled
+    double discharge_coefficient;    // venting = coupled
+    double flap_release_distance_m;  // 0 = off: the pressure follows the wall however far it is thrown
   } load{};
 
   struct {

@@ -336,6 +336,15 @@ std::vector<KeySpec> build_schema() {
                        "`venting = exponential`: how far from a separated crack link (reference "
                        "configuration) the pressure vents (methods.md 5 (ii): about one crack length).",
                        [](Case& c, double v) { c.load.venting_distance_m = v; }));
+  s.push_back(quantity(
+      "load.flap_release_distance", length(), "\"0 m\"", non_negative(),
+      "Outward radial displacement at which the wall pressure lets go of a piece of the wall thrown out of "
+      "the bore: full on a particle of the inner surface until it has moved out by half this distance, "
+      "falling linearly to zero at it. A flap opened that far no longer bounds the gas that pressed it: the "
+      "gas escapes round it and its face sees the jet, then the open air (docs/theory.md \"Thrown flaps\"). "
+      "0 m = off: the pressure follows the wall however far it is thrown (the paper's load; the rigid and "
+      "the coupled load alike). About the inner radius for the Chao tube.",
+      [](Case& c, double v) { c.load.flap_release_distance_m = v; }));
   // [initial]
   s.push_back(quantity("initial.radial_velocity", speed(), "\"0 m/s\"", any(),
                        "Uniform outward radial velocity given to every particle at t = 0.",

@@ -935,14 +935,21 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   spdlog::info("{} steps, node-steps/s = {:.4g}, energy balance error max {:.2e}", sol.steps(),
                node_steps_per_s, energy_error_max);
   spdlog::info("results in {}", fs::absolute(opt.out_dir).lexically_normal().string());
-  if (fracture.breaker && c.load.source != LoadSource::none && c.load.venting == Venting::none &&
-      outward.beyond_inner_radius > 0) {
+  // Exponential venting lets go of the wall near a crack; the rigid and the coupled load press a thrown flap
+  // with the bore's pressure (the coupled one lowers that pressure, not where it acts) unless released.
+  if (fracture.breaker && c.load.source != LoadSource::none && c.load.venting != Venting::exponential &&
+      !(c.load.flap_release_distance_m > 0) && outward.beyond_inner_radius > 0) {
     spdlog::warn(
         "{} particles moved outward farther than the tube's inner radius ({:.3g} mm), up to {:.3g} mm, "
-        "still under the bore's pressure: load.venting = \"none\" never relieves it, so after the cracks "
-        "open the flaps are over-driven and the crack lengths are an upper bound (docs/validation.md, "
-        "\"What shreds the flaps late\"); load.venting = \"coupled\" vents the gas through the cracks",
-        outward.beyond_inner_radius, 1e3 * c.tube.inner_radius_m, 1e3 * outward.max_m);
+        "still under the bore's pressure{}: after the cracks open the flaps are over-driven and the crack "
+        "lengths are an upper bound (docs/validation.md, \"What shreds the flaps late\"); "
+        "load.flap_release_distance lets go of wall thrown out of the bore{}",
+        outward.beyond_inner_radius, 1e3 * c.tube.inner_radius_m, 1e3 * outward.max_m,
+        c.load.venting == Venting::coupled ? " (load.venting = \"coupled\" lowers it as the gas escapes)"
+                                           : " (load.venting = \"none\" never relieves it)",
+        c.load.venting == Venting::coupled
+            ? ""
+            : ", and load.venting = \"coupled\" vents the gas through the cracks");
   }
   if (!failure.empty()) {
     spdlog::error("{}", failure);

@@ -452,7 +452,9 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < m; ++k) {
       const auto i = static_cast<std::size_t>(inner_[k]);
-      const double p = detached(i) ? 0.0 : load_.pressure_Pa(x[i].z(), t) * vent_factor(k, t);
+      const double p =
+          detached(i) ? 0.0
+                      : load_.pressure_Pa(x[i].z(), t) * vent_factor(k, t) * flap_release_factor(x[i], i);
       if (p == 0.0) {
         f_ext[i].setZero();
         continue;
@@ -477,6 +479,15 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
       }
     }
   }
+}
+
+double Solid::flap_release_factor(const Eigen::Vector3d& x_m, std::size_t i) const {
+  const double release_m = case_.load.flap_release_distance_m;
+  if (!(release_m > 0)) return 1.0;
+  const double out_m = std::hypot(x_m.x(), x_m.y()) - std::hypot(X_[i].x(), X_[i].y());
+  // Full pressure to half the distance, so that the bulge of the intact wall near the notch (a few mm at
+  // most) keeps its whole load and only wall that has left the bore loses it.
+  return std::clamp(2.0 * (release_m - out_m) / release_m, 0.0, 1.0);
 }
 
 double Solid::vent_factor(std::size_t inner_k, double t_s) const {

@@ -91,6 +91,10 @@ class Solid {
   // load.venting: the factor on the rigid-tube pressure at inner-surface particle `inner_k` (index into the
   // tube's inner list) at time t; 1 without venting.
   double vent_factor(std::size_t inner_k, double t_s) const;
+  // load.flap_release_distance d: the factor on the pressure at particle i placed at x_m, from its outward
+  // radial displacement u_r (distance from the axis at x_m less that in the reference configuration): 1 for
+  // u_r ≤ d/2, falling linearly to 0 at u_r = d; 1 when d = 0 (off).
+  double flap_release_factor(const Eigen::Vector3d& x_m, std::size_t i) const;
   // Cauchy stress σ = P Fᵀ / J at each particle.
   Eigen::Matrix3d cauchy_stress(std::size_t i) const;
   // The Cauchy stress the fracture criterion reads at i (fracture.stress): its own, or the volume average
