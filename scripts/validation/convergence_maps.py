@@ -30,9 +30,9 @@ from chao_metrics import metrics  # noqa: E402
 
 
 def variant_label(resolved):
-    """The second line of a panel's title: the cohesive law's G_c, the venting unless none, the end condition unless
-    clamped, and the mass scaling's step reduction unless 1 (runs that differ only there would have the same title
-    otherwise)."""
+    """The second line of a panel's title: the fill pressure unless 180 kPa, the cohesive law's G_c, the venting
+    unless none, the flap release distance unless off, the end condition unless clamped, and the mass scaling's
+    step reduction unless 1 (runs that differ only there would have the same title otherwise)."""
     parts = []
     # The fill pressure of whichever load the run used (the gas run's, or the CJ-Taylor formula's), unless the
     # shipped 180 kPa: the load amplitude study runs the same set at 120-150 kPa.
@@ -49,6 +49,9 @@ def variant_label(resolved):
         parts.append(f"vented, C_d {c_d:g}" if isinstance(c_d, float) else "vented")
     elif venting not in (None, "none"):
         parts.append(f"{venting} venting")
+    release = fracture.deck_value(resolved, "load", "flap_release_distance")
+    if isinstance(release, float) and release > 0:
+        parts.append(f"flaps let go at {1e3 * release:g} mm")
     ends = fracture.deck_value(resolved, "tube", "ends")
     if ends == "spring":
         stiffness = fracture.deck_value(resolved, "tube", "end_rotational_stiffness")
@@ -58,7 +61,15 @@ def variant_label(resolved):
     reduction = fracture.deck_value(resolved, "time", "max_step_reduction")
     if isinstance(reduction, float) and reduction != 1.0:
         parts.append(f"step shortened up to {reduction:g}x" if reduction < 1e8 else "no mass scaling")
-    return "\n" + ", ".join(parts) if parts else ""
+    # Wrapped at about 48 characters so that neighbouring panels' titles do not run into each other.
+    lines = [""]
+    for part in parts:
+        if lines[-1] and len(lines[-1]) + len(part) + 2 > 48:
+            lines[-1] += ","
+            lines.append(part)
+        else:
+            lines[-1] += (", " if lines[-1] else "") + part
+    return "\n" + "\n".join(lines) if parts else ""
 
 
 def main(argv):
@@ -128,12 +139,12 @@ def main(argv):
     if sc is not None:
         fig.colorbar(sc, ax=list(axes.flat), label="time the link broke (µs)", fraction=0.02, pad=0.01)
     t_lbl = f"links separated by t = {1e3 * until:.3g} ms" if until is not None else "links separated by the end"
-    # A panel title of three lines (with its variant line) would run into the figure's title at its default place:
-    # lift it by the height of three title lines (about 0.8 in) over the top row.
-    three_lines = any(variant_label((o / "resolved.toml").read_text()) for o, _, _, _ in runs)
+    # A panel title of three lines or more (with its variant lines) would run into the figure's title at its
+    # default place: lift it by the height of the tallest title (about 0.27 in a line) over the top row.
+    title_lines = max(2 + variant_label((o / "resolved.toml").read_text()).count("\n") for o, _, _, _ in runs)
     fig_h_in = fig.get_size_inches()[1]
     fig.suptitle(f"{t_lbl} (black bar: the notch; detonation left to right; "
-                 "up / down: either side of the notch)", fontsize=11, y=fig.subplotpars.top + 0.8 / fig_h_in if three_lines else 0.98)
+                 "up / down: either side of the notch)", fontsize=11, y=fig.subplotpars.top + 0.27 * title_lines / fig_h_in if title_lines > 2 else 0.98)
     png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(png, dpi=110, bbox_inches="tight")
     print(png)
