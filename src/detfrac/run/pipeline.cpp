@@ -333,9 +333,8 @@ struct OutwardMotion {
 OutwardMotion outward_motion(const solid::Solid& sol, double inner_radius_m) {
   OutwardMotion m;
   const auto& x = sol.position();
-  const auto& X = sol.reference();
   for (std::size_t i = 0; i < x.size(); ++i) {
-    const double out_m = std::hypot(x[i].x(), x[i].y()) - std::hypot(X[i].x(), X[i].y());
+    const double out_m = sol.outward_displacement_m(x[i], i);
     m.max_m = std::max(m.max_m, out_m);
     if (out_m > inner_radius_m) ++m.beyond_inner_radius;
   }

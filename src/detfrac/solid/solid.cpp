@@ -484,7 +484,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
 double Solid::flap_release_factor(const Eigen::Vector3d& x_m, std::size_t i) const {
   const double release_m = case_.load.flap_release_distance_m;
   if (!(release_m > 0)) return 1.0;
-  const double out_m = std::hypot(x_m.x(), x_m.y()) - std::hypot(X_[i].x(), X_[i].y());
+  const double out_m = outward_displacement_m(x_m, i);
   // Full pressure to half the distance, so that the bulge of the intact wall near the notch (a few mm at
   // most) keeps its whole load and only wall that has left the bore loses it.
   return std::clamp(2.0 * (release_m - out_m) / release_m, 0.0, 1.0);

@@ -9,6 +9,7 @@
 // integration (efg_notes.md). docs/theory.md gives the reasons for this choice.
 #pragma once
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -95,6 +96,11 @@ class Solid {
   // radial displacement u_r (distance from the axis at x_m less that in the reference configuration): 1 for
   // u_r ≤ d/2, falling linearly to 0 at u_r = d; 1 when d = 0 (off).
   double flap_release_factor(const Eigen::Vector3d& x_m, std::size_t i) const;
+  // Outward radial displacement of particle i placed at x_m: its distance from the tube's axis at x_m less
+  // that in the reference configuration, m.
+  double outward_displacement_m(const Eigen::Vector3d& x_m, std::size_t i) const {
+    return std::hypot(x_m.x(), x_m.y()) - std::hypot(X_[i].x(), X_[i].y());
+  }
   // Cauchy stress σ = P Fᵀ / J at each particle.
   Eigen::Matrix3d cauchy_stress(std::size_t i) const;
   // The Cauchy stress the fracture criterion reads at i (fracture.stress): its own, or the volume average
