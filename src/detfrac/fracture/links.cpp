@@ -226,47 +226,59 @@ std::int64_t LinkBreaker::ligament_particles(const std::vector<std::int32_t>& en
   // Residual graph: node 2i = particle i's entry, 2i + 1 its exit; the unit arc between them makes the chains
   // particle-disjoint. A joining link i-j gives exit(i) -> entry(j) and exit(j) -> entry(i). The particles of
   // the two sets are not counted: S feeds the exits of end_a, the entries of end_b feed T, without limit.
-  // Arcs come in pairs (arc ^ 1 is the reverse).
+  // The arcs are stored by tail node (compressed rows: each node's arcs contiguous, with the position of the
+  // reverse arc), so that a phase's breadth-first search streams through memory; at 140k particles a phase
+  // scans 15 M arcs, and the layout with an index per arc took ~0.2 s a phase.
   const std::size_t n = nbrs_.rows();
   const auto S = static_cast<std::int32_t>(2 * n), T = S + 1;
   constexpr std::int32_t kUnlimited = std::numeric_limits<std::int32_t>::max() / 2;
-  std::vector<std::int32_t> from, to, cap;
-  auto arc = [&](std::int32_t u, std::int32_t v, std::int32_t c) {
-    from.push_back(u), to.push_back(v), cap.push_back(c);
-    from.push_back(v), to.push_back(u), cap.push_back(0);
-  };
   std::vector<std::uint8_t> terminal(n, 0);
   for (auto a : end_a) terminal[static_cast<std::size_t>(a)] = 1;
   for (auto b : end_b) terminal[static_cast<std::size_t>(b)] = 1;
-  for (std::size_t i = 0; i < n; ++i)
-    arc(static_cast<std::int32_t>(2 * i), static_cast<std::int32_t>(2 * i + 1), terminal[i] ? kUnlimited : 1);
-  auto join = [&](std::int32_t i, std::int32_t j) {
-    arc(2 * i + 1, 2 * j, 1);
-    arc(2 * j + 1, 2 * i, 1);
+  // Every arc u -> v of capacity c, with its reverse v -> u of capacity 0, twice: to count, then to place.
+  auto for_each_arc = [&](auto&& arc) {
+    for (std::size_t i = 0; i < n; ++i)
+      arc(static_cast<std::int32_t>(2 * i), static_cast<std::int32_t>(2 * i + 1),
+          terminal[i] ? kUnlimited : 1);
+    auto join = [&](std::int32_t i, std::int32_t j) {
+      arc(2 * i + 1, 2 * j, 1);
+      arc(2 * j + 1, 2 * i, 1);
+    };
+    for (std::size_t i = 0; i < n; ++i)
+      for (auto e = nbrs_.offset[i]; e < nbrs_.offset[i + 1]; ++e) {
+        const auto j = nbrs_.index[static_cast<std::size_t>(e)];
+        if (static_cast<std::size_t>(j) > i &&
+            (links == Links::intact || alive_[static_cast<std::size_t>(e)]))
+          join(static_cast<std::int32_t>(i), j);
+      }
+    if (links == Links::joining)
+      for (const auto& l : broken_)
+        if (!std::isfinite(l.separated_s)) join(l.a, l.b);
+    for (auto a : end_a) arc(S, 2 * a + 1, kUnlimited);
+    for (auto b : end_b) arc(2 * b, T, kUnlimited);
   };
-  for (std::size_t i = 0; i < n; ++i)
-    for (auto e = nbrs_.offset[i]; e < nbrs_.offset[i + 1]; ++e) {
-      const auto j = nbrs_.index[static_cast<std::size_t>(e)];
-      if (static_cast<std::size_t>(j) > i && (links == Links::intact || alive_[static_cast<std::size_t>(e)]))
-        join(static_cast<std::int32_t>(i), j);
-    }
-  if (links == Links::joining)
-    for (const auto& l : broken_)
-      if (!std::isfinite(l.separated_s)) join(l.a, l.b);
-  for (auto a : end_a) arc(S, 2 * a + 1, kUnlimited);
-  for (auto b : end_b) arc(2 * b, T, kUnlimited);
   const std::size_t nodes = 2 * n + 2;
   std::vector<std::int64_t> head(nodes + 1, 0);
-  for (auto u : from) ++head[static_cast<std::size_t>(u) + 1];
+  for_each_arc([&](std::int32_t u, std::int32_t v, std::int32_t) {
+    ++head[static_cast<std::size_t>(u) + 1];
+    ++head[static_cast<std::size_t>(v) + 1];
+  });
   for (std::size_t u = 0; u < nodes; ++u) head[u + 1] += head[u];
-  std::vector<std::int32_t> out(from.size());
+  const auto arcs = static_cast<std::size_t>(head[nodes]);
+  std::vector<std::int32_t> to(arcs), cap(arcs);
+  std::vector<std::int64_t> rev(arcs);
   {
-    auto fill = head;
-    for (std::size_t k = 0; k < from.size(); ++k)
-      out[static_cast<std::size_t>(fill[static_cast<std::size_t>(from[k])]++)] = static_cast<std::int32_t>(k);
+    std::vector<std::int64_t> fill(head.begin(), head.end() - 1);
+    for_each_arc([&](std::int32_t u, std::int32_t v, std::int32_t c) {
+      const auto ku = fill[static_cast<std::size_t>(u)]++, kv = fill[static_cast<std::size_t>(v)]++;
+      to[static_cast<std::size_t>(ku)] = v, cap[static_cast<std::size_t>(ku)] = c,
+      rev[static_cast<std::size_t>(ku)] = kv;
+      to[static_cast<std::size_t>(kv)] = u, cap[static_cast<std::size_t>(kv)] = 0,
+      rev[static_cast<std::size_t>(kv)] = ku;
+    });
   }
-  std::vector<std::int32_t> level(nodes), queue, path;
-  std::vector<std::int64_t> next(nodes);
+  std::vector<std::int32_t> level(nodes), queue, path_node;
+  std::vector<std::int64_t> next(nodes), path_arc;
   queue.reserve(nodes);
   std::int64_t flow = 0;
   for (;;) {
@@ -276,11 +288,12 @@ std::int64_t LinkBreaker::ligament_particles(const std::vector<std::int32_t>& en
     level[static_cast<std::size_t>(S)] = 0;
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const auto u = static_cast<std::size_t>(queue[q]);
+      const std::int32_t lv = level[u] + 1;
       for (auto e = head[u]; e < head[u + 1]; ++e) {
-        const auto k = static_cast<std::size_t>(out[static_cast<std::size_t>(e)]);
+        const auto k = static_cast<std::size_t>(e);
         const auto v = static_cast<std::size_t>(to[k]);
         if (cap[k] > 0 && level[v] < 0) {
-          level[v] = level[u] + 1;
+          level[v] = lv;
           queue.push_back(static_cast<std::int32_t>(v));
         }
       }
@@ -298,7 +311,8 @@ std::int64_t LinkBreaker::ligament_particles(const std::vector<std::int32_t>& en
     // every augmenting path carries one unit (each one passes a unit arc: S and T are not linked directly).
     for (std::size_t u = 0; u < nodes; ++u) next[u] = head[u];
     for (;;) {
-      path.clear();
+      path_arc.clear();
+      path_node.clear();
       auto u = S;
       bool found = false;
       while (true) {
@@ -309,10 +323,11 @@ std::int64_t LinkBreaker::ligament_particles(const std::vector<std::int32_t>& en
         const auto uu = static_cast<std::size_t>(u);
         bool advanced = false;
         for (; next[uu] < head[uu + 1]; ++next[uu]) {
-          const auto k = out[static_cast<std::size_t>(next[uu])];
-          const auto v = static_cast<std::size_t>(to[static_cast<std::size_t>(k)]);
-          if (cap[static_cast<std::size_t>(k)] > 0 && level[v] == level[uu] + 1) {
-            path.push_back(k);
+          const auto k = static_cast<std::size_t>(next[uu]);
+          const auto v = static_cast<std::size_t>(to[k]);
+          if (cap[k] > 0 && level[v] == level[uu] + 1) {
+            path_arc.push_back(next[uu]);
+            path_node.push_back(u);
             u = static_cast<std::int32_t>(v);
             advanced = true;
             break;
@@ -321,15 +336,16 @@ std::int64_t LinkBreaker::ligament_particles(const std::vector<std::int32_t>& en
         if (advanced) continue;
         // Dead end: no way on from u in this phase; retreat.
         level[uu] = -1;
-        if (path.empty()) break;
-        u = from[static_cast<std::size_t>(path.back())];
-        path.pop_back();
+        if (path_arc.empty()) break;
+        u = path_node.back();
+        path_arc.pop_back();
+        path_node.pop_back();
         ++next[static_cast<std::size_t>(u)];
       }
       if (!found) break;
-      for (auto k : path) {
+      for (auto k : path_arc) {
         cap[static_cast<std::size_t>(k)] -= 1;
-        cap[static_cast<std::size_t>(k) ^ 1] += 1;
+        cap[static_cast<std::size_t>(rev[static_cast<std::size_t>(k)])] += 1;
       }
       ++flow;
     }
