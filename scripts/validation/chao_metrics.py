@@ -10,8 +10,10 @@ after the front passed the notch; the mean tip speeds; the wall time and node-st
 
 Reads each OUT_DIR's resolved.toml, summary.json and crack_map.csv (detfrac run). Prints one line per run, or
 a Markdown table with --markdown; --json writes the numbers of every run to FILE. --until T_S counts only the
-links separated by T_S seconds (the crack numbers of an earlier moment of the same run; the severance flags,
-the ligaments and the tip speeds stay those of the run's end, since summary.json holds them only for the end).
+links separated by T_S seconds (the crack numbers of an earlier moment of the same run); the joining ligaments
+are then those of the last frame at or before T_S in ligament_history.csv (runs before session 25 have none:
+the end's), a side counts as severed when its severance time (the first frame found so) is at or before T_S,
+and the other ligaments and the tip speeds stay those of the run's end (summary.json holds them only there).
 
 Definitions (in the reference configuration, angles from the notch line in [-180, 180)):
   * the crack of a side: the broken links beyond that notch end (z below the notch start, or above its
@@ -115,6 +117,21 @@ def metrics(out, until_s=None):
         keep = cm["t"] <= until_s
         cm = {k: v[keep] for k, v in cm.items()}
         res["until_s"] = until_s
+    if until_s is not None and (out / "ligament_history.csv").exists():
+        lh = np.genfromtxt(out / "ligament_history.csv", delimiter=",", names=True, ndmin=1)
+        before = lh[lh["time_s"] <= until_s * (1 + 1e-9)]
+        if len(before):
+            res["ligament_upstream"] = int(before["ligament_upstream"][-1])
+            res["ligament_downstream"] = int(before["ligament_downstream"][-1])
+            res["ligament_time_s"] = float(before["time_s"][-1])
+            res["ligament_unbroken_upstream"] = res["ligament_unbroken_downstream"] = None  # the end's only
+    if until_s is not None:
+        # Severed by T_S: the severance time (the first frame found so) at or before it.
+        for side in ("upstream", "downstream"):
+            t = res[f"severed_{side}_time_s"]
+            if t is not None and t > until_s * (1 + 1e-9):
+                res[f"severed_{side}"] = False
+                res[f"severed_{side}_time_s"] = None
     z0, z1 = info["zc"] - 0.5 * info["ln"], info["zc"] + 0.5 * info["ln"]
     res["remote_cracks"] = []
     for side in ("upstream", "downstream"):
@@ -164,7 +181,10 @@ def severed_cell(r, side):
         return f"yes (by {1e3 * t:.2f} ms)"
     if lig is None or r[f"severed_{side}"]:
         return yn(r[f"severed_{side}"])
-    return f"no ({lig}, {r[f'ligament_unbroken_{side}']} of {r[f'ligament_intact_{side}']})"
+    unbroken = r.get(f"ligament_unbroken_{side}")
+    if unbroken is None:  # --until with ligament_history.csv: the joining ligament of that moment only
+        return f"no ({lig} of {r[f'ligament_intact_{side}']})"
+    return f"no ({lig}, {unbroken} of {r[f'ligament_intact_{side}']})"
 
 
 def row(r):

@@ -7,7 +7,8 @@
 # shape functions, ties, added mass). Checked:
 #  * venting on (load.venting, vent times rebuilt on restart from the separated links);
 #  * a run to 59 µs (after the first breaks), continued with --restart to 70 µs: history.csv (every step's
-#    energies and broken links) and crack_map.csv equal those of one run to 70 µs;
+#    energies and broken links) and crack_map.csv equal those of one run to 70 µs, and ligament_history.csv
+#    holds every row of it (and one more, the first leg's last frame);
 #  * SIGTERM during a run: exit 1, summary.json says "stopped", the checkpoint is written, and --restart
 #    finishes the run with the same history as the run in one go;
 #  * --restart with a changed deck key, or a finished run without a later time.end: exit 2 naming the cause,
@@ -24,7 +25,7 @@ S=(--threads 1 --set 'tube.length="60 mm"' --set 'notch.z_center="30 mm"' --set 
    --set 'particles.spacing="2 mm"' --set 'load.source="static"' --set 'load.pressure="5 MPa"'
    --set 'load.ramp="50 us"' --set fracture.threshold_factor=1 --set 'probe=[]' --set 'output.interval="10 us"'
    --set 'load.venting="exponential"' --set 'load.venting_time="20 us"' --set 'load.venting_distance="10 mm"'
-   --set fracture.threshold_scatter=0.1)
+   --set fracture.threshold_scatter=0.1 --set 'output.ligament_interval="20 us"')
 run() { "$bin" run "$case_toml" "${S[@]}" "$@" >log.txt 2>&1; }
 check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; cat log.txt; fail=1; fi; }
 
@@ -38,6 +39,10 @@ check '[ "${first:-0}" -gt 0 ] && [ "$first" -lt "$cut" ]' "the split falls whil
 run --out split --set 'time.end="70 us"' --restart; check '[ $? -eq 0 ] && grep -q "restart from" log.txt' "--restart continues to 70 us"
 check 'cmp -s whole/history.csv split/history.csv' "history.csv of the continued run equals the run in one go"
 check 'cmp -s whole/crack_map.csv split/crack_map.csv' "crack_map.csv of the continued run equals the run in one go"
+# ligament_history.csv has a row every 20 us (0, 20, 40, 60) and at the end (70), and the first leg's end (59 us)
+# adds one of its own without using up the 60 us row.
+check '[ -s whole/ligament_history.csv ] && ! grep -vxFf split/ligament_history.csv whole/ligament_history.csv && [ $(wc -l < split/ligament_history.csv) -eq $(( $(wc -l < whole/ligament_history.csv) + 1 )) ]' \
+  "ligament_history.csv of the continued run: every row of the run in one go, and the split's own frame"
 check 'grep -q "\"restarted\": true" split/summary.json' "summary.json records the restart"
 
 # A stop by SIGTERM once the run is well under way, then a restart.

@@ -12,6 +12,8 @@
 #    eroded after it had been screened booked a ψ it never stored), and the stored plus released energy equals
 #    the work the stresses did, U + released = Σ V ∫ P : dF (an identity for a hyperelastic material, up to
 #    the trapezoid's error: within 0.1 %);
+#  * ligament_history.csv of that run against exact properties (never rising; from the intact value; 0 from
+#    the frame the union-find check found the side severed; its last row the summary's);
 #  * the same run stopped at 20 µs, before any flap has gone that far: no particle beyond, no warning;
 #  * the same to 60 µs with load.venting = "exponential": the figures are reported, and no warning (the load
 #    is relieved; that the relief is right is the venting tests' business);
@@ -29,7 +31,7 @@ printf '[case]\nname = "flap"\n' > flap.toml
 S=(--threads 1 --set 'tube.inner_radius="5 mm"' --set 'tube.length="30 mm"' --set 'notch.z_center="15 mm"'
    --set 'notch.length="8 mm"' --set 'particles.spacing="1 mm"' --set 'load.source="static"'
    --set 'load.pressure="20 MPa"' --set fracture.enabled=true --set fracture.threshold_factor=1
-   --set 'output.interval="10 us"' --set 'probe=[]')
+   --set 'output.interval="10 us"' --set 'output.ligament_interval="0 s"' --set 'probe=[]')
 run() { "$bin" run flap.toml "${S[@]}" "$@" >log.txt 2>&1; }
 check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; cat log.txt; fail=1; fi; }
 # field SUMMARY KEY [SECTION]: summary.json's SECTION.KEY (SECTION fracture unless given)
@@ -72,6 +74,34 @@ EOF
 )"
 check "near '$stored' '$work' $(/usr/bin/python3 -c "print(1e-3 * abs(float('$work')))")" \
   "stored + released energy $stored J equals the stress work $work J"
+
+# ligament_history.csv (the ligament of each side at every frame) against exact properties: links only ever
+# break, so each side's count never rises; it starts at the uncracked tube's (ligament_intact_*); by Menger's
+# theorem it is 0 exactly from the frame at which the independent union-find check (SeveranceTimes) first
+# found that side severed, and never 0 on a side not severed; its last row is the summary's.
+lig=$(/usr/bin/python3 - thrown/ligament_history.csv thrown/summary.json <<'EOF'
+import csv, json, sys
+rows = [(float(r["time_s"]), int(float(r["ligament_upstream"])), int(float(r["ligament_downstream"])))
+        for r in csv.DictReader(open(sys.argv[1]))]
+fr = json.load(open(sys.argv[2]))["fracture"]
+bad = []
+for k, side in ((1, "upstream"), (2, "downstream")):
+    col = [r[k] for r in rows]
+    if any(b > a for a, b in zip(col, col[1:])):
+        bad.append(f"{side} rises: {col}")
+    if col[0] != fr[f"ligament_intact_particles_{side}"]:
+        bad.append(f"{side} starts at {col[0]}, intact {fr[f'ligament_intact_particles_{side}']}")
+    if col[-1] != fr[f"ligament_particles_{side}"]:
+        bad.append(f"{side} ends at {col[-1]}, summary {fr[f'ligament_particles_{side}']}")
+    zero = next((r[0] for r in rows if r[k] == 0), None)
+    t_sev = fr[f"severed_{side}_time_s"]  # the CSV's times carry 10 digits
+    if (zero is None) != (t_sev is None) or (zero is not None and abs(zero - t_sev) > 1e-9 * t_sev):
+        bad.append(f"{side} first 0 at {zero}, severed at {fr[f'severed_{side}_time_s']}")
+print("; ".join(bad) if bad else
+      f"ok {len(rows)} frames, upstream {[r[1] for r in rows]}, downstream {[r[2] for r in rows]}")
+EOF
+)
+check '[ "${lig%% *}" = ok ]' "ligament_history.csv: never rising, from the intact value to the summary's, 0 from the severance frame on ($lig)"
 
 run --out early --set 'time.end="20 us"'; check '[ $? -eq 0 ]' "rigid load to 20 us"
 check "[ \"\$(field early/summary.json particles_beyond_inner_radius)\" = 0 ]" "nothing beyond the radius by 20 us"

@@ -6,7 +6,8 @@ past its downstream end, a ring branch at the downstream tip over theta in [-90,
 branched, with a 180 deg extent; the upstream side stays at theta = 0, unbranched); and two remote cracks that
 touch no notch region: a ring of 270 deg at z = 0.74 m (a beam-bending crack) and a 40 deg patch at z = 5 mm
 (an end crack). The axial lengths and extents must come back to the spacing of the drawn points, and the remote
-cracks with their links, axial ranges, extents and first breaks, largest first.
+cracks with their links, axial ranges, extents and first breaks, largest first; with --until, the ligaments of
+a hand-written ligament_history.csv at that moment and the severance from its time on.
 Usage: test_chao_metrics.py"""
 import json
 import sys
@@ -85,6 +86,23 @@ def main():
         early = chao_metrics.metrics(out, until_s=1.0e-3)
         if early["remote_cracks"]:
             fails.append(f"{len(early['remote_cracks'])} remote cracks by 1.0 ms, expected none")
+        # --until reads the ligaments of its moment from ligament_history.csv (the last frame at or before it)
+        # and counts a side severed only from its severance time on.
+        (out / "summary.json").write_text(json.dumps({"case": "synthetic", "nodes": 1000, "fracture": {
+            "severed_upstream": True, "severed_upstream_time_s": 1.5e-3, "severed_downstream": False,
+            "ligament_particles_upstream": 0, "ligament_particles_downstream": 40,
+            "ligament_unbroken_particles_upstream": 0, "ligament_unbroken_particles_downstream": 30,
+            "ligament_intact_particles_upstream": 288, "ligament_intact_particles_downstream": 288}}))
+        (out / "ligament_history.csv").write_text(
+            "time_s,ligament_upstream,ligament_downstream\n0,288,288\n1e-3,120,200\n1.5e-3,0,90\n2e-3,0,40\n")
+        for t, want in ((1.2e-3, (120, 200, False)), (1.5e-3, (0, 90, True)), (3e-3, (0, 40, True))):
+            g = chao_metrics.metrics(out, until_s=t)
+            got = (g["ligament_upstream"], g["ligament_downstream"], g["severed_upstream"])
+            if got != want:
+                fails.append(f"--until {t}: ligaments up / down, severed up {got}, expected {want}")
+        g = chao_metrics.metrics(out)
+        if (g["ligament_upstream"], g["ligament_downstream"], g["ligament_unbroken_downstream"]) != (0, 40, 30):
+            fails.append("without --until the ligaments are not the summary's")
     for name, got, want, tol in checks:
         ok = abs(got - want) <= tol
         print(f"{'ok  ' if ok else 'FAIL'} {name}: {got:.6g} (expected {want:.6g} +- {tol:g})")

@@ -542,6 +542,13 @@ std::vector<KeySpec> build_schema() {
       "--out DIR --restart` continues from it (a later `time.end` extends a finished run). \"0 s\": only at "
       "the end and on a stop.",
       [](Case& c, double v) { c.output.checkpoint_every_s = v; }));
+  s.push_back(quantity(
+      "output.ligament_interval", time(), "\"100 us\"", non_negative(),
+      "With fracture and a notch: simulated time between rows of `ligament_history.csv` (each side's "
+      "ligament, the fewest particles whose removal would sever it), taken at the first snapshot at or after "
+      "each multiple, and at the end of each leg. Each row costs two max-flows on the particle graph, about "
+      "2 s each at 140k particles; \"0 s\": at every snapshot.",
+      [](Case& c, double v) { c.output.ligament_interval_s = v; }));
   {
     KeySpec k;
     k.path = "output.fields";

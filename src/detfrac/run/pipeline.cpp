@@ -321,6 +321,34 @@ struct SeveranceTimes {
   std::vector<std::int32_t> back;
 };
 
+// How near each side is to severed over the run (ligament_history.csv): at every output frame, the
+// ligament of each side (LinkBreaker::ligament_particles through joining links, the summary's
+// ligament_particles_*), so that a long run's approach to severance or arrest can be read while it runs and
+// at any time after (the summary holds only the end). The file is rewritten at each frame; it is small.
+struct LigamentHistory {
+  io::CsvTable table{{"time_s", "ligament_upstream", "ligament_downstream"}};
+
+  void record(const Case& c, const Setup& s, const fracture::LinkBreaker& br, double t_s) {
+    using L = fracture::LinkBreaker::Links;
+    if (back.empty()) back = wall_behind_notch(c, s);
+    const auto& up = s.tube.upstream_end;
+    const auto& down = s.tube.downstream_end;
+    // Until the first break the value is the uncracked tube's: one max-flow per side for the whole run.
+    if (br.broken_links() == 0 && intact[0] >= 0) {
+      table.add_row({t_s, intact[0], intact[1]});
+      return;
+    }
+    const auto lu = static_cast<double>(br.ligament_particles(up, back, L::joining));
+    const auto ld = static_cast<double>(br.ligament_particles(back, down, L::joining));
+    if (br.broken_links() == 0) intact = {lu, ld};
+    table.add_row({t_s, lu, ld});
+  }
+
+ private:
+  std::vector<std::int32_t> back;
+  std::array<double, 2> intact{-1, -1};
+};
+
 // How far the wall has been thrown radially outward (distance from the tube's axis now less that in the
 // reference configuration): the largest such motion, and how many particles moved out farther than the
 // tube's inner radius. The rigid-tube load (load.venting = "none") presses on a flap with the bore's pressure
@@ -689,6 +717,21 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   double next_output = c.output.interval_s;
   double wall_before_s = 0;  // of the runs this one continues
   SeveranceTimes severance;
+  const bool ligament_history = fracture.breaker && c.notch.enabled;
+  LigamentHistory ligaments;
+  double next_ligament_s = 0;  // the next multiple of output.ligament_interval due a row
+  // At a snapshot: a row when one is due, or always at a leg's end (`last`), which uses up no due row.
+  auto record_ligaments = [&](bool last) {
+    if (!ligament_history) return;
+    const double every = c.output.ligament_interval_s;
+    const bool due = every <= 0 || sol.time_s() >= next_ligament_s - 1e-3 * sol.time_step_s();
+    if (!due && !last) return;
+    auto t = timers.scope("output");
+    ligaments.record(c, s, *fracture.breaker, sol.time_s());
+    ligaments.table.write(opt.out_dir / "ligament_history.csv");
+    if (due && every > 0)
+      while (next_ligament_s <= sol.time_s() + 1e-3 * sol.time_step_s()) next_ligament_s += every;
+  };
   if (restart) {
     const auto& a = *restart;
     const std::size_t hc = history.columns().size();
@@ -722,6 +765,11 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     next_output = sc[1];
     wall_before_s = sc[2];
     frame = static_cast<int>(a.get_int("run.frame"));
+    // Checkpoints before session 25 have no ligament history: it starts at the restart.
+    if (ligament_history && a.has("run.ligaments") &&
+        a.columns("run.ligaments") == ligaments.table.columns().size())
+      ligaments.table.set_data(a.get<double>("run.ligaments", ligaments.table.columns().size()));
+    if (a.has("run.ligament_next_s")) next_ligament_s = a.get_scalar("run.ligament_next_s");
     // Checkpoints before session 12 lack the times: a side already severed then is found at the next frame.
     if (a.has("run.severed_s")) {
       const auto& sv = a.get<double>("run.severed_s", 1, severance.at_s.size());
@@ -745,6 +793,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   } else {
     record();
     snapshot();
+    record_ligaments(false);
   }
   auto wall_now_s = [&]() {
     return wall_before_s +
@@ -768,6 +817,10 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     a.put("run.scalars", std::vector<double>{imbalance_max_J, next_output, wall_now_s()});
     a.put_int("run.frame", frame);
     a.put("run.severed_s", std::vector<double>(severance.at_s.begin(), severance.at_s.end()));
+    if (ligament_history) {
+      a.put("run.ligaments", ligaments.table.data(), ligaments.table.columns().size());
+      a.put_scalar("run.ligament_next_s", next_ligament_s);
+    }
     std::vector<double> pvd_t;
     std::string pvd_names, timer_names;
     for (const auto& [t, name] : pvd.entries()) {
@@ -805,16 +858,21 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
       }
       sol.step(timers);
       record();
-      if (sol.time_s() >= next_output - 1e-3 * sol.time_step_s() || sol.time_s() >= t_stop) {
+      const bool due = sol.time_s() >= next_output - 1e-3 * sol.time_step_s();
+      if (due || sol.time_s() >= t_stop) {
         snapshot();
-        next_output += c.output.interval_s;
+        // A leg's last frame off the interval must not use up the next one: a run continued from it
+        // (--restart) would skip that frame.
+        if (due) next_output += c.output.interval_s;
         if (fracture.breaker) severance.check(c, s, *fracture.breaker, sol.time_s());
+        record_ligaments(sol.time_s() >= t_stop);
       }
       progress.update(sol.time_s(), sol.steps());
       if (g_stop_signal != 0) {
         stopped = fmt::format("stopped by signal {} at t = {:.6g} s, step {}",
                               static_cast<int>(g_stop_signal), sol.time_s(), sol.steps());
         snapshot();
+        record_ligaments(true);
         break;
       }
       const auto now = std::chrono::steady_clock::now();
