@@ -13,7 +13,8 @@
 // Expected: both schemes give that mass rate within a few per cent over the window, for an opening at the
 // closed end (one side) and in the middle (both sides, twice the rate), and the same rate for an opening
 // ten times wider (the bore, not the opening, limits it). The small-opening limit, where the tube blows
-// down as a vessel, is test_vent.cpp's.
+// down as a vessel, is test_vent.cpp's. Second test: a supersonic stream through a vented stretch against
+// Shapiro's generalised 1D flow (below).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -94,4 +95,83 @@ TEST(Blowdown, OpenedTubeDeliversTheSonicRarefactionRateThroughTheBore) {
   EXPECT_NEAR(wide.rate_kg_s / wide.exact_kg_s, 1.0, 0.01);
   EXPECT_NEAR(mid.rate_kg_s / mid.exact_kg_s, 1.0, 0.01);
   for (const Blowdown& b : {end, wide, mid}) EXPECT_NEAR(b.identity, 1.0, 1e-13);
+}
+
+// A supersonic stream through a vented stretch of tube (the Chao runs' gas between the cracks, which runs at
+// Mach 1.4–2 through the vent zones: scripts/validation/gas_state.py). The vented gas leaves with the
+// stream's axial velocity (gas/vent.hpp), so what stays keeps its total enthalpy and entropy: in Shapiro's
+// generalised 1D flow ("Compressible Fluid Flow" vol. 1, ch. 8, table 8.1, mass removal with the removed
+// fluid's velocity equal to the stream's, no friction or heat) the total temperature and total pressure are
+// constant and dρ/ρ = M²/(M² − 1) dṁ/ṁ: mass removal acts as a widening duct, and a supersonic stream
+// accelerates and thins. With p_t and T_t fixed, ṁ = A p_t/√(R T_t) · F(M), F(M) = √γ M (1 + (γ−1)/2
+// M²)^(−(γ+1)/(2(γ−1))), so the stream leaves at the supersonic root of F(M_out) = (ṁ_out/ṁ_in) F(M_in).
+// Expected: in the steady state, total enthalpy and total pressure the same after the vent as before
+// (measured 1e-6 and 2e-5 of them; limits 1e-4 and 1e-3), the mass lost along the tube equal to the mass
+// vented (steady finite volumes: to 1e-6), and the exit Mach number Shapiro's root (within 1e-3).
+TEST(Blowdown, SupersonicStreamThroughAVentKeepsItsTotalStateAndAccelerates) {
+  const double g = 1.1412, rho1 = 0.3, p1 = 3e5, bore = 1e-3;
+  const double c1 = std::sqrt(g * p1 / rho1), u1 = 1.4 * c1;
+  const double L = 0.2;
+  Problem pb;
+  pb.eos = Eos{g, 0};
+  pb.x0_m = 0;
+  pb.x1_m = L;
+  pb.cells = 400;
+  pb.left.kind = Boundary::inflow;
+  pb.left.state = Prim{rho1, u1, p1, 0};
+  pb.right.kind = Boundary::transmissive;  // supersonic outflow: every characteristic leaves
+  pb.initial = [&](double) { return Prim{rho1, u1, p1, 0}; };
+  pb.cfl = 0.8;
+  auto s = make_solver(Scheme::finite_volume, pb);
+  Vent v;
+  v.x0_m = 0.08;
+  v.dx_m = 0.04;
+  v.area_m2_per_m = {17.7 * bore};  // about 30 % of the stream vented
+  v.cross_section_m2 = bore;
+  v.discharge = 1.0;
+  v.ambient_Pa = 1e5;
+  s->set_vent(v);
+  auto run_to = [&](double t_end) {
+    while (t_end - s->time_s() > 1e-9 * t_end) s->step(std::min(s->stable_dt(), t_end - s->time_s()));
+  };
+  const double transit = L / u1;
+  run_to(8 * transit);
+  const double m_a = s->vented_mass_kg_m2(), t_a = s->time_s();
+  run_to(10 * transit);
+  const double vent_rate = (s->vented_mass_kg_m2() - m_a) * bore / (s->time_s() - t_a);
+  auto at = [&](double x) {
+    std::size_t k = 0;
+    while (k + 1 < s->size() && s->x(k) < x) ++k;
+    return s->w(k);
+  };
+  struct Total {
+    double mdot, M, h_t, p_t;
+  };
+  auto total = [&](const Prim& w) {
+    const double c = std::sqrt(g * w.p / w.rho), M = w.u / c;
+    return Total{w.rho * w.u * bore, M, c * c / (g - 1) + 0.5 * w.u * w.u,
+                 w.p * std::pow(1 + 0.5 * (g - 1) * M * M, g / (g - 1))};
+  };
+  const Total in = total(at(0.05)), out = total(at(0.15));
+  auto F = [&](double M) {
+    return std::sqrt(g) * M * std::pow(1 + 0.5 * (g - 1) * M * M, -(g + 1) / (2 * (g - 1)));
+  };
+  // The supersonic root of F(M) = target by bisection (F falls monotonically above M = 1).
+  const double target = out.mdot / in.mdot * F(in.M);
+  double lo = 1.0, hi = 10.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (F(mid) > target ? lo : hi) = mid;
+  }
+  const double M_shapiro = 0.5 * (lo + hi);
+  std::printf(
+      "supersonic stream through a vent: M %.4f -> %.5f (Shapiro %.5f), mass flux %.4g -> %.4g kg/s "
+      "(vented %.4g kg/s), total enthalpy ratio %.6f, total pressure ratio %.5f\n",
+      in.M, out.M, M_shapiro, in.mdot, out.mdot, vent_rate, out.h_t / in.h_t, out.p_t / in.p_t);
+  ASSERT_GT(in.mdot - out.mdot, 0.2 * in.mdot);  // premise: a sizeable part of the stream vented
+  EXPECT_NEAR((in.mdot - out.mdot) / vent_rate, 1.0, 1e-6);
+  EXPECT_NEAR(out.h_t / in.h_t, 1.0, 1e-4);
+  EXPECT_NEAR(out.p_t / in.p_t, 1.0, 1e-3);
+  EXPECT_GT(out.M, in.M);  // the vented supersonic stream accelerates
+  EXPECT_NEAR(out.M / M_shapiro, 1.0, 1e-3);
 }
