@@ -321,10 +321,11 @@ struct SeveranceTimes {
   std::vector<std::int32_t> back;
 };
 
-// How near each side is to severed over the run (ligament_history.csv): at every output frame, the
-// ligament of each side (LinkBreaker::ligament_particles through joining links, the summary's
-// ligament_particles_*), so that a long run's approach to severance or arrest can be read while it runs and
-// at any time after (the summary holds only the end). The file is rewritten at each frame; it is small.
+// How near each side is to severed over the run (ligament_history.csv): at the snapshots the run loop picks
+// (output.ligament_interval, and each leg's end), the ligament of each side (LinkBreaker::ligament_particles
+// through joining links, the summary's ligament_particles_*), so that a long run's approach to severance or
+// arrest can be read while it runs and at any time after (the summary holds only the end). The file is
+// rewritten at each row; it is small.
 struct LigamentHistory {
   io::CsvTable table{{"time_s", "ligament_upstream", "ligament_downstream"}};
 
