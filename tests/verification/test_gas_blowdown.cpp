@@ -126,7 +126,7 @@ TEST(Blowdown, SupersonicStreamThroughAVentKeepsItsTotalStateAndAccelerates) {
   Vent v;
   v.x0_m = 0.08;
   v.dx_m = 0.04;
-  v.area_m2_per_m = {17.7 * bore};  // about 30 % of the stream vented
+  v.area_m2_per_m = {17.7 * bore};  // 23 % of the stream vented
   v.cross_section_m2 = bore;
   v.discharge = 1.0;
   v.ambient_Pa = 1e5;
