@@ -547,7 +547,7 @@ std::vector<KeySpec> build_schema() {
       "With fracture and a notch: simulated time between rows of `ligament_history.csv` (each side's "
       "ligament, the fewest particles whose removal would sever it), taken at the first snapshot at or after "
       "each multiple, and at the end of each leg. Each row costs two max-flows on the particle graph, about "
-      "2 s each at 140k particles; \"0 s\": at every snapshot.",
+      "3 s each at 140k particles (measured beside two runs on two cores); \"0 s\": at every snapshot.",
       [](Case& c, double v) { c.output.ligament_interval_s = v; }));
   {
     KeySpec k;
