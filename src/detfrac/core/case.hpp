@@ -142,7 +142,7 @@ struct Case {
 
   struct {
     double interval_s;
-    double checkpoint_every_s;  // wall-clock time between checkpoint files (0: only at the end or a stop)
+    double checkpoint_every_s;   // wall-clock time between checkpoint files (0: only at the end or a stop)
     double ligament_interval_s;  // simulated time between rows of ligament_history.csv (0: every frame)
     std::vector<std::string> fields;
   } output{};
