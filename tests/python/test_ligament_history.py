@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""scripts/validation/ligament_history.py on two synthetic runs whose ligament histories are written by hand
+(rows a few ns past each 0.1 ms, as the solid's steps put them): the value at a time must be the last row at or
+before it, "—" before the first row and past the last; "standing since" the time of the last fall; a side
+severed from its first row at 0; the picture a PNG; bad --at exit 2, a missing folder exit 1.
+Usage: test_ligament_history.py"""
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "validation" / "ligament_history.py"
+sys.path.insert(0, str(SCRIPT.parent))
+import ligament_history as lh  # noqa: E402
+
+
+def write_run(out, rows, intact=288):
+    out.mkdir()
+    (out / "ligament_history.csv").write_text(
+        "time_s,ligament_upstream,ligament_downstream\n" + "".join(f"{t!r},{u},{d}\n" for t, u, d in rows))
+    (out / "summary.json").write_text(json.dumps({"fracture": {
+        "ligament_intact_particles_upstream": intact, "ligament_intact_particles_downstream": intact}}))
+
+
+def main():
+    fails = []
+
+    def check(name, got, want):
+        ok = got == want
+        print(f"{'ok  ' if ok else 'FAIL'} {name}: {got!r} (expected {want!r})")
+        if not ok:
+            fails.append(name)
+
+    eps = 3.7e-9  # the step past each interval's multiple
+    a_rows = [(1.0e-4 + eps, 288, 288), (2.0e-4 + eps, 200, 250), (3.0e-4 + eps, 150, 250),
+              (4.0e-4 + eps, 150, 240), (4.5e-4 + eps, 150, 240)]
+    b_rows = [(1.0e-4 + eps, 100, 50), (2.0e-4 + eps, 0, 20), (3.0e-4 + eps, 0, 20)]
+    with tempfile.TemporaryDirectory() as d:
+        a, b = Path(d) / "a", Path(d) / "b"
+        write_run(a, a_rows)
+        write_run(b, b_rows, intact=144)
+        ra, rb = lh.load(str(a)), lh.load(f"{b}=run B")
+        check("label from DIR=LABEL", rb["label"], "run B")
+        check("value at a row's nominal time (0.2 ms)", lh.value_at(ra["t_s"], ra["up"], 2.0e-4), 200)
+        check("value between rows (0.25 ms)", lh.value_at(ra["t_s"], ra["down"], 2.5e-4), 250)
+        check("value before the first row", lh.value_at(ra["t_s"], ra["up"], 0.5e-4), None)
+        check("value at the last row", lh.value_at(ra["t_s"], ra["up"], 4.5e-4), 150)
+        check("value past the last row", lh.value_at(ra["t_s"], ra["up"], 5.0e-4), None)
+        check("upstream standing since its last fall", lh.standing_since(ra["t_s"], ra["up"]), 3.0e-4 + eps)
+        check("downstream standing since its last fall", lh.standing_since(ra["t_s"], ra["down"]), 4.0e-4 + eps)
+        check("never changed: the first row", lh.standing_since(np.array([1e-4, 2e-4]), np.array([5, 5])), 1e-4)
+        check("severed at the first row at 0", lh.severed_at(rb["t_s"], rb["up"]), 2.0e-4 + eps)
+        check("not severed", lh.severed_at(rb["t_s"], rb["down"]), None)
+        md = lh.markdown([ra, rb], [0.1, 0.3, 0.5])
+        lines = md.splitlines()
+        check("table row of a", lines[2], "| a | 288 / 288 | 150 / 250 | — / — | 0.450 (150 / 240) | 0.300 / 0.400 |")
+        check("table row of b", lines[3], "| run B | 100 / 50 | 0 / 20 | — / — | 0.300 (0 / 20) | severed 0.200 / 0.200 |")
+        png = Path(d) / "lig.png"
+        r = subprocess.run([sys.executable, str(SCRIPT), str(a), str(b), "--png", str(png)], capture_output=True,
+                           text=True)
+        check("exit code with --png", r.returncode, 0)
+        check("PNG written", png.exists() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", True)
+        check("one JSON row per run", len([x for x in r.stdout.splitlines() if x.startswith("{")]), 2)
+        r = subprocess.run([sys.executable, str(SCRIPT), str(a), "--at", "1,x"], capture_output=True, text=True)
+        check("bad --at exits 2", r.returncode, 2)
+        check("bad --at names the option", "--at 1,x" in r.stderr, True)
+        r = subprocess.run([sys.executable, str(SCRIPT), str(Path(d) / "none")], capture_output=True, text=True)
+        check("missing folder exits 1", r.returncode, 1)
+    return 1 if fails else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
