@@ -12,6 +12,9 @@
 #  * restart identity: a run to 60 µs continued with --restart to 80 µs gives history.csv, probes.csv,
 #    gas_vent.csv and gas_live_pressure.csv equal, bit for bit, to the run in one go (the gas state is in the
 #    checkpoint).
+# The gas starts from the hot region (gas.ignition = "hot_region", the default before session 26), as when the 1 %
+# was set: 0.1 m from the closed end the similarity start's Taylor-Zel'dovich fan right behind the front is
+# steeper, and the two samplings differ by up to 1.10 % at 15.0 µs (2.5 µs after the front), against 0.68 %.
 # Usage: test_coupled.sh <detfrac binary> <source dir>
 set -u
 bin=$1; src=$2
@@ -22,7 +25,7 @@ fail=0
 S=(--threads 1 --set 'tube.length="60 mm"' --set 'notch.z_center="30 mm"' --set 'notch.length="25.4 mm"'
    --set 'particles.spacing="2 mm"' --set 'load.source="gas"' --set 'gas.driver_length="0.1 m"'
    --set fracture.threshold_factor=0.7 --set 'output.interval="10 us"' --set 'load.venting="coupled"'
-   --set 'gas.solver="finite_volume"'
+   --set 'gas.solver="finite_volume"' --set 'gas.ignition="hot_region"'
    --set 'probe=[{name = "p_notch", z = "30 mm", theta = "180 deg", quantity = "pressure"}]')
 run() { "$bin" run "$src/cases/chao_2in.toml" "${S[@]}" "$@" >log.txt 2>&1; }
 check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; tail -n 20 log.txt; fail=1; fi; }

@@ -253,6 +253,23 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
           .resolved_toml;
   ASSERT_NE(explicit_default, now) << "premise: the annotations differ";
   EXPECT_EQ(run::restart_new_keys(now, explicit_default), std::vector<std::string>{});
+  // gas.ignition came with a default ("similarity") other than the start before it (the hot region): a
+  // checkpoint without it must be continued with "hot_region", said so by name, value and how to set it.
+  std::string before_ignition = now;
+  const auto g = before_ignition.find("\nignition = ");
+  ASSERT_NE(g, std::string::npos);
+  before_ignition.erase(g, before_ignition.find('\n', g + 1) - g);
+  const auto added_ignition = run::restart_new_keys(before_ignition, now);
+  ASSERT_TRUE(added_ignition.has_value());
+  const auto conflict = run::restart_legacy_conflict(*added_ignition);
+  ASSERT_TRUE(conflict.has_value());
+  EXPECT_NE(conflict->find("gas.ignition = \"hot_region\""), std::string::npos) << *conflict;
+  EXPECT_NE(conflict->find("--set gas.ignition='\"hot_region\"'"), std::string::npos) << *conflict;
+  const std::string hot = deck::load_text("", "a.toml", {"gas.ignition=\"hot_region\""}).resolved_toml;
+  const auto added_hot = run::restart_new_keys(before_ignition, hot);
+  ASSERT_TRUE(added_hot.has_value());
+  EXPECT_FALSE(run::restart_legacy_conflict(*added_hot).has_value()) << "continued the old way";
+  EXPECT_FALSE(run::restart_legacy_conflict(*added).has_value()) << "a key without a legacy value";
   EXPECT_EQ(run::restart_new_keys(explicit_default, now), std::vector<std::string>{});
   // A '#' inside a string is not a comment: what follows it still counts.
   const std::string hash_a = deck::load_text("", "a.toml", {"case.description=\"shot # 1\""}).resolved_toml;

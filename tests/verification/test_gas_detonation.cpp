@@ -2,7 +2,8 @@
 // 0.914 m specimen, closed ignition end) for both gas solvers at the deck's default resolution, against
 // references computed here from closed forms:
 //   front speed within 1 % of the model's U_CJ and peak pressure at the notch within 3 % of its p_CJ
-//   (one-γ CJ from γ, q of the fit, recomputed in the test) at 80, 100 and 180 kPa;
+//   (one-γ CJ from γ, q of the fit, recomputed in the test) at 80, 100 and 180 kPa; the reactant the
+//   forming front leaves behind it (none behind a CJ wave) vanishing at least to first order in the cell;
 //   Taylor–Zel'dovich (reference_data.md §3, formulas re-derived in the test): plateau p3/p_CJ = 0.368 ±
 //   0.01, plateau extent x/t = 0.507 U_CJ ± 3 %, and the notch-station history (≥ 200 cells from ignition)
 //   within 5 % (L1 of the overpressure) of the analytic curve; particles and finite volume agree within 5 %
@@ -28,14 +29,15 @@ struct GasRun {
   TubeFigures f;
 };
 
-const GasRun& run(const std::string& solver, double p0_kPa) {
+const GasRun& run(const std::string& solver, double p0_kPa, const std::string& resolution = "1 mm") {
   static std::map<std::string, GasRun> cache;
-  const std::string key = fmt::format("{}@{}", solver, p0_kPa);
+  const std::string key = fmt::format("{}@{}@{}", solver, p0_kPa, resolution);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   const Case c = deck::load_text("", "t.toml",
                                  {"gas.only=true", fmt::format("gas.solver=\"{}\"", solver),
-                                  fmt::format("gas.initial_pressure=\"{} kPa\"", p0_kPa)})
+                                  fmt::format("gas.initial_pressure=\"{} kPa\"", p0_kPa),
+                                  fmt::format("gas.resolution=\"{}\"", resolution)})
                      .value;
   GasRun x;
   x.g = gas_setup(c);
@@ -133,6 +135,32 @@ TEST_P(GasTaylorZeldovich, PlateauAndStationHistory) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Gas, GasTaylorZeldovich, ::testing::Values("finite_volume", "particles"));
+
+// The reaction ends at the CJ point (Fickett & Davis, "Detonation", §2A: the CJ state closes a complete
+// reaction), so behind a CJ detonation no reactant is left. The scheme leaves some while its front forms
+// (under the Mader burn a parcel compressed short of V_CJ burns only in part); that start-up error must
+// vanish with the cell size. Asserted: at least first order, unburnt(1 mm) < ½ unburnt(2 mm) at 100 kPa
+// (measured with the similarity start: 0.297 finite volume, 0.223 particles; 1 mm → 0.5 mm 0.23 and 0.13).
+// The hot-region start at factor 1 (the default before session 26) fails it with finite volume: its blast
+// decays below CJ and runs as a partly burnt wave over ~0.35 m whatever the cell (1.81 % → 1.15 %, ratio
+// 0.64; docs/theory.md "Ignition").
+class GasBurnConvergence : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GasBurnConvergence, UnburntShareBehindTheFrontVanishesWithTheCell) {
+  const GasRun& fine = run(GetParam(), 100.0);
+  const GasRun& coarse = run(GetParam(), 100.0, "2 mm");
+  const double f = fine.r.unburnt_behind_front, c = coarse.r.unburnt_behind_front;
+  std::printf(
+      "%s: unburnt behind the front %.4g %% (2 mm) -> %.4g %% (1 mm), ratio %.3f; largest Y %.3g at x = "
+      "%.3g m (1 mm)\n",
+      GetParam().c_str(), 100 * c, 100 * f, f / c, fine.r.unburnt_max_Y, fine.r.unburnt_max_Y_x_m);
+  RecordProperty("unburnt_1mm", std::to_string(f));
+  RecordProperty("unburnt_2mm", std::to_string(c));
+  EXPECT_GT(c, 0.0);  // the start-up leaves some at 2 mm, or the ratio would say nothing
+  EXPECT_LT(f, 0.5 * c);
+}
+
+INSTANTIATE_TEST_SUITE_P(Gas, GasBurnConvergence, ::testing::Values("finite_volume", "particles"));
 
 TEST(GasChaoNotch, ParticlesAgreeWithFiniteVolume) {
   const GasRun& a = run("finite_volume", 100.0);

@@ -26,6 +26,7 @@ enum class CorrectedForces { kinematic, conjugate };
 enum class MassScalingBound { own, step };
 enum class GasSolver { particles, finite_volume };
 enum class Reaction { cv_burn, arrhenius };
+enum class Ignition { similarity, hot_region };
 enum class ProbeQuantity {
   hoop_strain,
   axial_strain,
@@ -131,6 +132,7 @@ struct Case {
   struct {
     GasSolver solver;
     Reaction reaction;
+    Ignition ignition;
     double initial_pressure_Pa, initial_temperature_K, driver_length_m;
     bool only;  // a gas-only run: the detonation in the rigid tube, no solid
     double resolution_m, cfl, ignition_length_m, ignition_pressure_factor, burn_threshold;

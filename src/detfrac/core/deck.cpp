@@ -488,12 +488,24 @@ std::vector<KeySpec> build_schema() {
       "Courant number: the fastest wave crosses this fraction of a cell or particle per step (particles with "
       "cv_burn: 0.6-0.85 only, docs/theory.md).",
       [](Case& c, double v) { c.gas.cfl = v; }));
-  s.push_back(quantity("gas.ignition_length", length(), "\"20 mm\"", positive(),
-                       "Length of the hot, high-pressure region at the closed end that starts the detonation "
-                       "(burnt gas at the fill density).",
-                       [](Case& c, double v) { c.gas.ignition_length_m = v; }));
+  s.push_back(enumeration(
+      "gas.ignition", {"similarity", "hot_region"}, "similarity",
+      "How the detonation starts at the closed end. similarity: the CJ front already at gas.ignition_length "
+      "with the Taylor-Zel'dovich wave behind it (the exact solution the run then continues: no start-up "
+      "transient). hot_region: burnt gas at the fill density and gas.ignition_pressure_factor p_CJ, at rest, "
+      "over gas.ignition_length (the only start before session 26; under cv_burn at factor 1 its blast "
+      "decays "
+      "below CJ and leaves ~1 % of the gas unburnt, docs/theory.md \"Ignition\"; arrhenius needs it, "
+      "stronger).",
+      [](Case& c, int v) { c.gas.ignition = static_cast<Ignition>(v); }));
+  s.push_back(
+      quantity("gas.ignition_length", length(), "\"20 mm\"", positive(),
+               "Where the detonation starts: the CJ front's position (similarity) or the length of the "
+               "hot region (hot_region) at the closed end.",
+               [](Case& c, double v) { c.gas.ignition_length_m = v; }));
   s.push_back(real("gas.ignition_pressure_factor", "1.0", closed(0.1, 10.0),
-                   "Pressure of the ignition region in multiples of the model's p_CJ.",
+                   "gas.ignition = \"hot_region\": pressure of the region in multiples of the model's p_CJ "
+                   "(ignored with \"similarity\").",
                    [](Case& c, double v) { c.gas.ignition_pressure_factor = v; }));
   s.push_back(
       real("gas.burn_threshold", "2.0", closed(1.0, 10.0),

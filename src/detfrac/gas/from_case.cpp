@@ -35,6 +35,7 @@ GasSetup gas_setup(const Case& c) {
   s.cfl = k.cfl;
   s.ignition_length_m = k.ignition_length_m;
   s.ignition_pressure_factor = k.ignition_pressure_factor;
+  s.ignition_similarity = k.ignition == Ignition::similarity;
   const double z_notch = c.notch.enabled ? c.notch.z_center_m : 0.5 * c.tube.length_m;
   g.notch_x_m = g.driver_m + z_notch;
   s.history_x_m = g.notch_x_m;

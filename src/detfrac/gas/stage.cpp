@@ -14,6 +14,11 @@
 
 namespace detfrac::gas {
 
+namespace {
+// Above this the run warns: ~1 % of the driver's charge is ~1 % of the energy behind the specimen's load.
+constexpr double kUnburntWarnFraction = 0.01;
+}  // namespace
+
 GasOutcome run_gas(const Case& c) {
   GasOutcome g;
   g.setup = gas_setup(c);
@@ -36,9 +41,20 @@ GasOutcome run_gas(const Case& c) {
   if (!(g.figures.front_speed_m_s > 0.9 * g.setup.mix.cj.U_m_s))
     spdlog::warn(
         "gas: the front runs at {:.1f} m/s, below 0.9 U_CJ = {:.1f} m/s: the detonation did not establish "
-        "(arrhenius needs a stronger ignition, e.g. gas.ignition_pressure_factor = 3 over ~10 half-reaction "
-        "lengths)",
+        "(arrhenius needs a stronger ignition, e.g. gas.ignition = \"hot_region\" with "
+        "gas.ignition_pressure_factor = 3 over ~10 half-reaction lengths)",
         g.figures.front_speed_m_s, 0.9 * g.setup.mix.cj.U_m_s);
+  spdlog::info(
+      "gas: {:.3g} % of the gas behind the front left unburnt at t_gas = {:.4g} s (largest Y {:.3g} at "
+      "x = {:.3g} m)",
+      100 * r.unburnt_behind_front, r.final_t_s, r.unburnt_max_Y, r.unburnt_max_Y_x_m);
+  if (r.unburnt_behind_front > kUnburntWarnFraction)
+    spdlog::warn(
+        "gas: {:.3g} % of the gas behind the front is unburnt (a CJ detonation burns it all): the wave "
+        "started "
+        "as a partly burnt weak wave from the ignition region (docs/theory.md \"Ignition\"); "
+        "gas.ignition = \"similarity\" starts it as the exact CJ wave",
+        100 * r.unburnt_behind_front);
   if (!c.gas.only && c.load.source == LoadSource::gas) {
     if (r.arrival_t_s < 0 || r.table_t_s.size() < 2)
       throw NumericalError(
@@ -121,6 +137,7 @@ void add_gas_summary(const GasOutcome& g, nlohmann::ordered_json& j) {
   auto& o = j["gas"];
   o["solver"] = s.scheme == Scheme::finite_volume ? "finite_volume" : "particles";
   o["reaction"] = s.reaction.kind == ReactionKind::cv_burn ? "cv_burn" : "arrhenius";
+  o["ignition"] = s.ignition_similarity ? "similarity" : "hot_region";
   o["gamma"] = m.eos.gamma;
   o["heat_release_J_kg"] = m.eos.q_J_kg;
   o["initial_pressure_Pa"] = m.p0_Pa;
@@ -142,6 +159,9 @@ void add_gas_summary(const GasOutcome& g, nlohmann::ordered_json& j) {
   o["plateau_pressure_Pa"] = g.figures.plateau_pressure_Pa;
   o["plateau_end_speed_m_s"] = g.figures.plateau_end_speed_m_s;
   o["plateau_measured_at_s"] = r.final_t_s;
+  o["unburnt_behind_front"] = r.unburnt_behind_front;
+  o["unburnt_max_Y"] = r.unburnt_max_Y;
+  o["unburnt_max_Y_x_m"] = r.unburnt_max_Y_x_m;
   o["notch_station_x_m"] = s.history_x_m;
   o["notch_arrival_s"] = crossing_time(r.front_t_s, r.front_x_m, s.history_x_m);
   o["arrival_at_z0_s"] = r.arrival_t_s;
@@ -173,10 +193,13 @@ void print_gas_derived(const Case& c, std::ostream& os) {
   fmt::print(os,
              "Taylor-Zel'dovich      p3 = {:.5g} Pa (p3/p_CJ = {:.4f}), c3 = {:.1f} m/s (c3/U = {:.4f})\n",
              tz.p3_Pa(), tz.p3_Pa() / tz.p_cj_Pa, tz.c3_m_s(), tz.c3_m_s() / tz.U_m_s);
-  fmt::print(os,
-             "resolution             {} cells of {:.4g} mm, cfl {}; ignition region {:.4g} mm at {} p_CJ\n",
+  fmt::print(os, "resolution             {} cells of {:.4g} mm, cfl {}; {}\n",
              static_cast<long>(std::lround(s.length_m / s.dx_m)), 1e3 * s.dx_m, s.cfl,
-             1e3 * s.ignition_length_m, s.ignition_pressure_factor);
+             s.ignition_similarity
+                 ? fmt::format("ignition: the CJ front at {:.4g} mm with its Taylor-Zel'dovich wave",
+                               1e3 * s.ignition_length_m)
+                 : fmt::format("ignition region {:.4g} mm at {} p_CJ", 1e3 * s.ignition_length_m,
+                               s.ignition_pressure_factor));
   if (s.reaction.kind == ReactionKind::arrhenius)
     fmt::print(os,
                "arrhenius              E_A = {:.5g} J/kg, k = {:.5g} 1/s (half-reaction length {:.4g} mm = "

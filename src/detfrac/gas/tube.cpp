@@ -26,6 +26,23 @@ Problem tube_problem(const TubeSpec& s) {
   pb.right.kind = Boundary::transmissive;
   const double p_ign = s.ignition_pressure_factor * s.cj.p_Pa;
   const double x_ign = s.ignition_length_m, rho0 = s.rho0_kg_m3, p0 = s.p0_Pa;
+  if (s.ignition_similarity) {
+    // reference_data.md §3 at t0 = x_ign / U: ξ = x/t0; plateau (u = 0, c = c3) for ξ ≤ c3, the fan
+    // c = c3 [1 − (γ−1)/(γ+1)(1 − ξ/c3)], u = 2/(γ+1)(ξ − c3) up to the front, where c = c_CJ, u = u_CJ;
+    // p = p3 (c/c3)^(2γ/(γ−1)), ρ = ρ_CJ (p/p_CJ)^(1/γ) (the fan is isentropic from the CJ state).
+    const load::CjTaylor tz{s.cj.U_m_s, s.cj.p_Pa, s.eos.gamma, p0};
+    const double g = s.eos.gamma, c3 = tz.c3_m_s(), p3 = tz.p3_Pa(), U = s.cj.U_m_s;
+    const double rho_cj = s.cj.rho_kg_m3, p_cj = s.cj.p_Pa;
+    pb.initial = [=](double x) {
+      if (x >= x_ign) return Prim{rho0, 0, p0, 1};
+      const double xi = x / x_ign * U;
+      const double c = xi <= c3 ? c3 : c3 * (1 - (g - 1) / (g + 1) * (1 - xi / c3));
+      const double u = xi <= c3 ? 0.0 : 2 / (g + 1) * (xi - c3);
+      const double p = p3 * std::pow(c / c3, 2 * g / (g - 1));
+      return Prim{rho_cj * std::pow(p / p_cj, 1 / g), u, p, 0};
+    };
+    return pb;
+  }
   pb.initial = [=](double x) { return x < x_ign ? Prim{rho0, 0, p_ign, 0} : Prim{rho0, 0, p0, 1}; };
   return pb;
 }
@@ -100,6 +117,20 @@ TubeResult run_tube(const TubeSpec& s) {
     }
     r.final_t_s = solver->time_s();
     r.final_front_x_m = solver->front_position(pth);
+    double m = 0, mY = 0;
+    r.unburnt_max_Y = 0;
+    for (std::size_t i = 0; i < solver->size(); ++i) {
+      if (solver->x(i) > r.final_front_x_m - kBurnCheckCells * dx) break;
+      const Prim w = solver->w(i);
+      const double dm = w.rho * solver->width(i);
+      m += dm;
+      mY += dm * w.Y;
+      if (w.Y > r.unburnt_max_Y) {
+        r.unburnt_max_Y = w.Y;
+        r.unburnt_max_Y_x_m = solver->x(i);
+      }
+    }
+    r.unburnt_behind_front = m > 0 ? mY / m : 0.0;
     profile_taken = true;
   };
   sample();

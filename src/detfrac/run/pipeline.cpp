@@ -15,6 +15,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <regex>
@@ -514,6 +515,25 @@ std::optional<std::vector<std::string>> restart_new_keys(const std::string& save
   return added;
 }
 
+std::optional<std::string> restart_legacy_conflict(const std::vector<std::string>& added) {
+  // Keys added with a default other than the behaviour before them: a checkpoint without one ran the old way,
+  // and the stages recomputed on restart (the gas run) must too.
+  static const std::map<std::string, std::string> legacy = {{"[gas] ignition", "\"hot_region\""}};
+  for (const auto& l : added) {
+    const auto it = legacy.find(line_key(l));
+    if (it == legacy.end()) continue;
+    const std::string value = l.substr(l.find(" = ") + 3);
+    if (value == it->second) continue;
+    const auto close = it->first.find("] ");  // "[section] key" -> "section.key"
+    const std::string key = it->first.substr(1, close - 1) + "." + it->first.substr(close + 2);
+    return fmt::format(
+        "{}, and the run it holds started with {} = {}, the behaviour before the key (this deck gives {}); add "
+        "--set {}='{}' to continue it",
+        key, key, it->second, value, key, it->second);
+  }
+  return std::nullopt;
+}
+
 int run_gas_only(const Case& c, const std::string& resolved_toml, const RunOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
   const gas::GasOutcome g = gas::run_gas(c);
@@ -594,6 +614,8 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
                    restart_provenance(restart->get_text("run.resolved_toml")),
                    restart_provenance(resolved_toml));
     restart_added_keys = *new_keys;
+    if (const auto legacy = restart_legacy_conflict(*new_keys))
+      throw InputError(fmt::format("--restart: {} predates {}", checkpoint_path.string(), *legacy));
     if (!new_keys->empty())
       spdlog::warn("--restart: {} predates {} key(s), taken at these values from the restart on: {}",
                    checkpoint_path.string(), new_keys->size(), fmt::join(*new_keys, "; "));

@@ -58,6 +58,10 @@ struct RunOptions {
 // value") of keys the checkpoint's build did not have yet, which a newer build may add (they take their
 // values from the restart on), or nullopt when the decks differ in anything else.
 std::optional<std::vector<std::string>> restart_new_keys(const std::string& saved, const std::string& now);
+// Among the keys restart_new_keys found added, one whose default differs from the behaviour before it was
+// added (gas.ignition: "hot_region" before session 26) and that the deck does not set to that behaviour: the
+// error's text (the key, the value it must take, how to set it), or nothing.
+std::optional<std::string> restart_legacy_conflict(const std::vector<std::string>& added);
 
 // `detfrac run`: returns the exit code. The deck has been validated by the caller. With gas.only the
 // rigid-tube detonation alone runs (run_gas_only); with load.source = "gas" it runs before the solid.
