@@ -234,11 +234,16 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
       deck::load_text("", "a.toml", {"time.end=\"1 ms\"", "output.interval=\"3 us\""}).resolved_toml;
   EXPECT_EQ(run::restart_new_keys(now, later), std::vector<std::string>{})
       << "time.end and [output] are free";
+  // A checkpoint's build without a key: its line removed from the resolved deck ("" if it is not there).
+  const auto without_line = [](std::string deck_text, const std::string& line_start) {
+    const auto k = deck_text.find("\n" + line_start);
+    if (k == std::string::npos) return std::string();
+    deck_text.erase(k, deck_text.find('\n', k + 1) - k);
+    return deck_text;
+  };
   // The checkpoint's build without fracture.erosion_temperature.
-  std::string older = now;
-  const auto k = older.find("\nerosion_temperature = ");
-  ASSERT_NE(k, std::string::npos);
-  older.erase(k, older.find('\n', k + 1) - k);
+  const std::string older = without_line(now, "erosion_temperature = ");
+  ASSERT_FALSE(older.empty());
   const auto added = run::restart_new_keys(older, now);
   ASSERT_TRUE(added.has_value());
   ASSERT_EQ(added->size(), 1u);
@@ -255,10 +260,8 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
   EXPECT_EQ(run::restart_new_keys(now, explicit_default), std::vector<std::string>{});
   // gas.ignition came with a default ("similarity") other than the start before it (the hot region): a
   // checkpoint without it must be continued with "hot_region", said so by name, value and how to set it.
-  std::string before_ignition = now;
-  const auto g = before_ignition.find("\nignition = ");
-  ASSERT_NE(g, std::string::npos);
-  before_ignition.erase(g, before_ignition.find('\n', g + 1) - g);
+  const std::string before_ignition = without_line(now, "ignition = ");
+  ASSERT_FALSE(before_ignition.empty());
   const auto added_ignition = run::restart_new_keys(before_ignition, now);
   ASSERT_TRUE(added_ignition.has_value());
   const auto conflict = run::restart_legacy_conflict(*added_ignition);

@@ -13,9 +13,9 @@
 #include <cmath>
 #include <csignal>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <map>
 #include <optional>
 #include <ostream>
 #include <regex>
@@ -527,7 +527,8 @@ std::optional<std::string> restart_legacy_conflict(const std::vector<std::string
     const auto close = it->first.find("] ");  // "[section] key" -> "section.key"
     const std::string key = it->first.substr(1, close - 1) + "." + it->first.substr(close + 2);
     return fmt::format(
-        "{}, and the run it holds started with {} = {}, the behaviour before the key (this deck gives {}); add "
+        "{}, and the run it holds started with {} = {}, the behaviour before the key (this deck gives {}); "
+        "add "
         "--set {}='{}' to continue it",
         key, key, it->second, value, key, it->second);
   }
