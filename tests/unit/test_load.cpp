@@ -1,7 +1,8 @@
 // test_load.cpp — wall-pressure sources against published and closed-form values:
 // one-γ CJ particle speed and the Taylor–Zel'dovich plateau (reference_data.md §2 and §3, 100 kPa, 295 K:
 // u_CJ = 1092.2 m/s; constant-γ p3 = 1.242 MPa, c3 = 1205.9 m/s), the fan's continuity at both ends,
-// the step and ramp loads, and bilinear table interpolation (exact for bilinear data).
+// the fan as a simple wave (its C− invariant and its C+ characteristics, exact identities), the step and
+// ramp loads, and bilinear table interpolation (exact for bilinear data).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -29,6 +30,26 @@ TEST(CjTaylor, ProfileIsContinuousAndSelfSimilar) {
   EXPECT_NEAR(cj.pressure_Pa(cj.c3_m_s() * t * 1.000001, t), cj.p3_Pa(),
               1e-4 * cj.p3_Pa());                                          // fan meets plateau
   EXPECT_DOUBLE_EQ(cj.pressure_Pa(0.3, 1e-3), cj.pressure_Pa(0.6, 2e-3));  // p depends on x/t only
+}
+
+TEST(CjTaylor, FanIsACentredSimpleWave) {
+  // A centred rarefaction: u − 2c/(γ−1) is the plateau's −2c3/(γ−1) everywhere (the C− invariant carried
+  // from the plateau), and x/t = u + c (the fan's C+ characteristics through the origin); at the front the
+  // state is the CJ state (u_CJ, c_CJ = U − u_CJ) and on the plateau u = 0.
+  const load::CjTaylor cj{2373.8, 3.378e6, 1.1387, 100e3};
+  const double t = 1e-3, g = cj.gamma, c3 = cj.c3_m_s();
+  for (double f : {0.1, 0.45, 0.6, 0.8, 0.95, 1.0}) {
+    const double x = f * cj.U_m_s * t;
+    const auto w = cj.state(x, t);
+    EXPECT_NEAR(w.u_m_s - 2 * w.c_m_s / (g - 1), -2 * c3 / (g - 1), 1e-9 * c3) << f;
+    if (x / t >= c3) EXPECT_NEAR(w.u_m_s + w.c_m_s, x / t, 1e-9 * c3) << f;
+    EXPECT_DOUBLE_EQ(w.p_Pa, cj.pressure_Pa(x, t)) << f;
+  }
+  const auto front = cj.state(cj.U_m_s * t, t);
+  EXPECT_NEAR(front.u_m_s, cj.u_cj_m_s(), 1e-9 * cj.U_m_s);
+  EXPECT_NEAR(front.c_m_s, cj.c_cj_m_s(), 1e-9 * cj.U_m_s);
+  EXPECT_NEAR(front.p_Pa, cj.p_cj_Pa, 1e-9 * cj.p_cj_Pa);
+  EXPECT_EQ(cj.state(0.2 * c3 * t, t).u_m_s, 0.0);
 }
 
 TEST(WallPressure, StepStaticAndCjTz) {

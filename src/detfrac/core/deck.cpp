@@ -493,10 +493,9 @@ std::vector<KeySpec> build_schema() {
       "How the detonation starts at the closed end. similarity: the CJ front already at gas.ignition_length "
       "with the Taylor-Zel'dovich wave behind it (the exact solution the run then continues: no start-up "
       "transient). hot_region: burnt gas at the fill density and gas.ignition_pressure_factor p_CJ, at rest, "
-      "over gas.ignition_length (the only start before session 26; under cv_burn at factor 1 its blast "
-      "decays "
-      "below CJ and leaves ~1 % of the gas unburnt, docs/theory.md \"Ignition\"; arrhenius needs it, "
-      "stronger).",
+      "over gas.ignition_length (the only start before session 26; under cv_burn at factor 1 its "
+      "blast decays below CJ and leaves ~1 % of the gas unburnt, docs/theory.md \"Ignition\"; arrhenius "
+      "needs it, stronger).",
       [](Case& c, int v) { c.gas.ignition = static_cast<Ignition>(v); }));
   s.push_back(
       quantity("gas.ignition_length", length(), "\"20 mm\"", positive(),

@@ -50,9 +50,8 @@ GasOutcome run_gas(const Case& c) {
       100 * r.unburnt_behind_front, r.final_t_s, r.unburnt_max_Y, r.unburnt_max_Y_x_m);
   if (r.unburnt_behind_front > kUnburntWarnFraction)
     spdlog::warn(
-        "gas: {:.3g} % of the gas behind the front is unburnt (a CJ detonation burns it all): the wave "
-        "started "
-        "as a partly burnt weak wave from the ignition region (docs/theory.md \"Ignition\"); "
+        "gas: {:.3g} % of the gas behind the front is unburnt (a CJ detonation burns it all): the "
+        "wave started as a partly burnt weak wave from the ignition region (docs/theory.md \"Ignition\"); "
         "gas.ignition = \"similarity\" starts it as the exact CJ wave",
         100 * r.unburnt_behind_front);
   if (!c.gas.only && c.load.source == LoadSource::gas) {

@@ -27,19 +27,15 @@ Problem tube_problem(const TubeSpec& s) {
   const double p_ign = s.ignition_pressure_factor * s.cj.p_Pa;
   const double x_ign = s.ignition_length_m, rho0 = s.rho0_kg_m3, p0 = s.p0_Pa;
   if (s.ignition_similarity) {
-    // reference_data.md §3 at t0 = x_ign / U: ξ = x/t0; plateau (u = 0, c = c3) for ξ ≤ c3, the fan
-    // c = c3 [1 − (γ−1)/(γ+1)(1 − ξ/c3)], u = 2/(γ+1)(ξ − c3) up to the front, where c = c_CJ, u = u_CJ;
-    // p = p3 (c/c3)^(2γ/(γ−1)), ρ = ρ_CJ (p/p_CJ)^(1/γ) (the fan is isentropic from the CJ state).
+    // reference_data.md §3 at t0 = x_ign / U, the front at x_ign; ρ = ρ_CJ (p/p_CJ)^(1/γ), as the wave
+    // behind the front is isentropic from the CJ state.
     const load::CjTaylor tz{s.cj.U_m_s, s.cj.p_Pa, s.eos.gamma, p0};
-    const double g = s.eos.gamma, c3 = tz.c3_m_s(), p3 = tz.p3_Pa(), U = s.cj.U_m_s;
+    const double g = s.eos.gamma, t0_s = x_ign / s.cj.U_m_s;
     const double rho_cj = s.cj.rho_kg_m3, p_cj = s.cj.p_Pa;
     pb.initial = [=](double x) {
       if (x >= x_ign) return Prim{rho0, 0, p0, 1};
-      const double xi = x / x_ign * U;
-      const double c = xi <= c3 ? c3 : c3 * (1 - (g - 1) / (g + 1) * (1 - xi / c3));
-      const double u = xi <= c3 ? 0.0 : 2 / (g + 1) * (xi - c3);
-      const double p = p3 * std::pow(c / c3, 2 * g / (g - 1));
-      return Prim{rho_cj * std::pow(p / p_cj, 1 / g), u, p, 0};
+      const load::CjTaylor::State w = tz.state(x, t0_s);
+      return Prim{rho_cj * std::pow(w.p_Pa / p_cj, 1 / g), w.u_m_s, w.p_Pa, 0};
     };
     return pb;
   }

@@ -28,14 +28,19 @@ double CjTaylor::p3_Pa() const {
   return p_cj_Pa * std::pow(c3_m_s() / c_cj_m_s(), 2 * gamma / (gamma - 1));
 }
 
+CjTaylor::State CjTaylor::state(double x_m, double t_s) const {
+  const double c3 = c3_m_s(), p3 = p3_Pa();
+  const double xi = x_m / t_s;
+  if (xi <= c3) return {c3, 0.0, p3};
+  // Fan (a simple wave: u − 2c/(γ−1) constant from the plateau, x/t = u + c):
+  // c = c3 [1 − (γ−1)/(γ+1)(1 − ξ/c3)], u = 2/(γ+1)(ξ − c3), p = p3 (c/c3)^(2γ/(γ−1)).
+  const double c = c3 * (1 - (gamma - 1) / (gamma + 1) * (1 - xi / c3));
+  return {c, 2 / (gamma + 1) * (xi - c3), p3 * std::pow(c / c3, 2 * gamma / (gamma - 1))};
+}
+
 double CjTaylor::pressure_Pa(double x_m, double t_s) const {
   if (t_s <= 0 || x_m > U_m_s * t_s) return p1_Pa;
-  const double c3 = c3_m_s();
-  const double xi = x_m / t_s;
-  if (xi <= c3) return p3_Pa();
-  // Fan: c = c3 [1 − (γ−1)/(γ+1) (1 − ξ/c3)], p = p3 (c/c3)^(2γ/(γ−1)).
-  const double c = c3 * (1 - (gamma - 1) / (gamma + 1) * (1 - xi / c3));
-  return p3_Pa() * std::pow(c / c3, 2 * gamma / (gamma - 1));
+  return state(x_m, t_s).p_Pa;
 }
 
 namespace {

@@ -38,7 +38,13 @@ struct CjTaylor {
   double c_cj_m_s() const;  // sound speed behind the front, U − u_CJ (CJ condition)
   double c3_m_s() const;    // sound speed of the plateau
   double p3_Pa() const;     // plateau pressure
-  // Pressure at distance x from the closed end, time t after ignition.
+  // The wave behind the front, 0 <= x <= U t: the plateau (u = 0, c = c3) for x/t <= c3, the centred fan
+  // up to the front (c = c_CJ, u = u_CJ there), isentropic from the CJ state.
+  struct State {
+    double c_m_s, u_m_s, p_Pa;
+  };
+  State state(double x_m, double t_s) const;
+  // Pressure at distance x from the closed end, time t after ignition (p1 ahead of the front).
   double pressure_Pa(double x_m, double t_s) const;
 };
 
