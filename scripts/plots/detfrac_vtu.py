@@ -44,3 +44,16 @@ def read_pvd(path):
     root = ET.parse(path).getroot()
     base = Path(path).parent
     return [(float(ds.get("timestep")), base / ds.get("file")) for ds in root.iter("DataSet")]
+
+
+def stress_tensors(s):
+    """n x 3 x 3 symmetric tensors from a VTU stress field (6 Voigt components xx yy zz xy yz xz, as detfrac
+    writes them, or 9)."""
+    if s.shape[1] == 9:
+        return s.reshape(-1, 3, 3).copy()
+    S = np.zeros((len(s), 3, 3))
+    S[:, 0, 0], S[:, 1, 1], S[:, 2, 2] = s[:, 0], s[:, 1], s[:, 2]
+    S[:, 0, 1] = S[:, 1, 0] = s[:, 3]
+    S[:, 1, 2] = S[:, 2, 1] = s[:, 4]
+    S[:, 0, 2] = S[:, 2, 0] = s[:, 5]
+    return S

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "plots"))
-from detfrac_vtu import read_pvd, read_vtu  # noqa: E402
+from detfrac_vtu import read_pvd, read_vtu, stress_tensors  # noqa: E402
 
 SIDES = {-1: "upstream", 1: "downstream"}
 
@@ -51,18 +51,6 @@ def deck_string(resolved, section, key, default):
         elif cur == section and "=" in s and s.split("=", 1)[0].strip() == key:
             return s.split("=", 1)[1].strip().strip('"')
     return default
-
-
-def stress_tensors(s):
-    """n x 3 x 3 from the VTU field (Voigt xx yy zz xy yz xz, or 9 components)."""
-    if s.shape[1] == 9:
-        return s.reshape(-1, 3, 3).copy()
-    S = np.zeros((len(s), 3, 3))
-    S[:, 0, 0], S[:, 1, 1], S[:, 2, 2] = s[:, 0], s[:, 1], s[:, 2]
-    S[:, 0, 1] = S[:, 1, 0] = s[:, 3]
-    S[:, 1, 2] = S[:, 2, 1] = s[:, 4]
-    S[:, 0, 2] = S[:, 2, 0] = s[:, 5]
-    return S
 
 
 def match(X, z_m, theta_deg, r_m, tol_m):

@@ -17,7 +17,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "plots"))
 import fracture  # noqa: E402
-from detfrac_vtu import read_pvd, read_vtu  # noqa: E402
+from detfrac_vtu import read_pvd, read_vtu, stress_tensors  # noqa: E402
 
 
 def main(argv):
@@ -42,15 +42,7 @@ def main(argv):
         near = (np.abs(th) < np.radians(20)) & (dz < half + window_m)
         lig = near & (np.abs(th) < 1e-3) & (dz <= half)
         far = (dz > half + 0.1) & (dz < half + 0.2)
-        s = F["stress"]
-        if s.shape[1] == 9:
-            S = s.reshape(-1, 3, 3)
-        else:  # Voigt xx yy zz xy yz xz
-            S = np.zeros((len(s), 3, 3))
-            S[:, 0, 0], S[:, 1, 1], S[:, 2, 2] = s[:, 0], s[:, 1], s[:, 2]
-            S[:, 0, 1] = S[:, 1, 0] = s[:, 3]
-            S[:, 1, 2] = S[:, 2, 1] = s[:, 4]
-            S[:, 0, 2] = S[:, 2, 0] = s[:, 5]
+        S = stress_tensors(F["stress"])
         s1 = np.linalg.eigvalsh(S)[:, 2]
         ep = F["plastic_strain"][:, 0] if "plastic_strain" in F else np.zeros(len(s1))
 
