@@ -102,6 +102,10 @@ print("; ".join(bad) if bad else
 EOF
 )
 check '[ "${lig%% *}" = ok ]' "ligament_history.csv: never rising, from the intact value to the summary's, 0 from the severance frame on ($lig)"
+# the log reports each row once links have broken: its last line gives the last row's figures
+last_row=$(tail -n 1 thrown/ligament_history.csv | awk -F, '{printf "upstream %s, downstream %s", ($2 == 0 ? "0 (severed)" : $2), ($3 == 0 ? "0 (severed)" : $3)}')
+last_log=$(grep -o 'ligament at t = .*particles' log.txt | tail -n 1)
+check '[ -n "$last_log" ] && [ "${last_log#*s: }" = "$last_row particles" ]' "the log's last ligament line ($last_log) is the last row ($last_row)"
 
 run --out early --set 'time.end="20 us"'; check '[ $? -eq 0 ]' "rigid load to 20 us"
 check "[ \"\$(field early/summary.json particles_beyond_inner_radius)\" = 0 ]" "nothing beyond the radius by 20 us"

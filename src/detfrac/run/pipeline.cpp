@@ -344,6 +344,11 @@ struct LigamentHistory {
     const auto ld = static_cast<double>(br.ligament_particles(back, down, L::joining));
     if (br.broken_links() == 0) intact = {lu, ld};
     table.add_row({t_s, lu, ld});
+    // A long run's approach to severance or arrest, in the log as it happens (the same figures as the row).
+    if (br.broken_links() > 0) {
+      auto side = [](double v) { return v > 0 ? fmt::format("{:.0f}", v) : std::string("0 (severed)"); };
+      spdlog::info("ligament at t = {:.6g} s: upstream {}, downstream {} particles", t_s, side(lu), side(ld));
+    }
   }
 
  private:
