@@ -34,8 +34,7 @@ SIDES = {-1: "upstream", 1: "downstream"}
 
 
 def deck_number(resolved, section, key, default):
-    """One value of resolved.toml (plain number or quoted quantity in SI; the resolved deck writes SI)."""
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "plots"))
+    """One value of resolved.toml in SI (report.py's reader, which reads a quantity's SI annotation)."""
     from report import deck_value
 
     v = deck_value(resolved, section, key)
@@ -115,12 +114,6 @@ def state(snap, lig, threshold_pa, through_thickness, spacing_m):
     return res
 
 
-def read_ligament(path):
-    rows = np.genfromtxt(path, delimiter=",", names=True)
-    rows = np.atleast_1d(rows)
-    return rows
-
-
 def main(argv):
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
@@ -135,7 +128,7 @@ def main(argv):
             print("ligament_state.py: --at needs a time in ms, e.g. --at 1.2", file=sys.stderr)
             return 2
     known = {"--at", "--history", "--markdown"}
-    for k, o in enumerate(opts):
+    for o in opts:
         if o.startswith("--") and o not in known:
             print(f"ligament_state.py: unknown option {o} (allowed: {', '.join(sorted(known))})", file=sys.stderr)
             return 2
@@ -150,7 +143,7 @@ def main(argv):
     spacing = deck_number(resolved, "particles", "spacing", 1.58e-3)
     through = deck_string(resolved, "fracture", "stress", "particle") == "through_thickness"
     threshold = factor * sigma0
-    rows = read_ligament(out / "ligament.csv")
+    rows = np.atleast_1d(np.genfromtxt(out / "ligament.csv", delimiter=",", names=True))
     series = read_pvd(out / "particles.pvd")
     if not series:
         print(f"ligament_state.py: {out / 'particles.pvd'} lists no snapshot", file=sys.stderr)
