@@ -67,11 +67,10 @@ def match(X, z_m, theta_deg, r_m, tol_m):
     return out
 
 
-def column_members(X, i, spacing_m):
+def column_members(X, th, rm, i, spacing_m):
     """The particles of i's column through the wall: the reference sites within half a spacing of i's along
-    the tube and round it (the layers share a column's z and θ; a jittered site moves by under half)."""
-    th = np.arctan2(X[:, 1], X[:, 0])
-    rm = np.median(np.hypot(X[:, 0], X[:, 1]))
+    the tube and round it (the layers share a column's z and θ; a jittered site moves by under half).
+    th: every site's angle, rm: the mean wall radius (computed once per snapshot)."""
     dth = (th - th[i] + math.pi) % (2 * math.pi) - math.pi
     return np.flatnonzero((np.abs(X[:, 2] - X[i, 2]) < 0.5 * spacing_m) & (np.abs(dth) * rm < 0.5 * spacing_m))
 
@@ -82,6 +81,7 @@ def state(snap, lig, threshold_pa, through_thickness, spacing_m):
     X = snap["points"] - F["displacement"]
     S = stress_tensors(F["stress"])
     r = np.hypot(X[:, 0], X[:, 1])
+    th_all, rm = np.arctan2(X[:, 1], X[:, 0]), np.median(r)
     ep = F["plastic_strain"][:, 0] if "plastic_strain" in F else np.full(len(X), np.nan)
     T = F["temperature"][:, 0] if "temperature" in F else np.full(len(X), np.nan)
     res = {}
@@ -89,7 +89,7 @@ def state(snap, lig, threshold_pa, through_thickness, spacing_m):
         s1, szz, stt = [], [], []
         for i in idx:
             if through_thickness:
-                mem = column_members(X, i, spacing_m)
+                mem = column_members(X, th_all, rm, i, spacing_m)
                 w = r[mem]
                 Sc = (S[mem] * w[:, None, None]).sum(axis=0) / w.sum()
             else:
