@@ -9,6 +9,7 @@
 #  * a run to 59 µs (after the first breaks), continued with --restart to 70 µs: history.csv (every step's
 #    energies and broken links) and crack_map.csv equal those of one run to 70 µs, and ligament_history.csv
 #    holds every row of it (and one more, the first leg's last frame);
+#  * the same with time.through_wall_inertia = 9 (the coupled columns are rebuilt from the broken links);
 #  * SIGTERM during a run: exit 1, summary.json says "stopped", the checkpoint is written, and --restart
 #    finishes the run with the same history as the run in one go;
 #  * --restart with a changed deck key, or a finished run without a later time.end: exit 2 naming the cause,
@@ -44,6 +45,17 @@ check 'cmp -s whole/crack_map.csv split/crack_map.csv' "crack_map.csv of the con
 check '[ -s whole/ligament_history.csv ] && ! grep -vxFf split/ligament_history.csv whole/ligament_history.csv && [ $(wc -l < split/ligament_history.csv) -eq $(( $(wc -l < whole/ligament_history.csv) + 1 )) ]' \
   "ligament_history.csv of the continued run: every row of the run in one go, and the split's own frame"
 check 'grep -q "\"restarted\": true" split/summary.json' "summary.json records the restart"
+
+# The same with the through-wall mass scaling (time.through_wall_inertia): which columns are still coupled is
+# rebuilt on restart from the broken links, so the continued run must again equal the run in one go.
+run --out wall_whole --set 'time.end="70 us"' --set time.through_wall_inertia=9
+check '[ $? -eq 0 ]' "through-wall scaling: run in one go"
+released=$(grep -o '"columns_released": [0-9]*' wall_whole/summary.json | grep -o '[0-9]*$')
+check '[ -n "$released" ]' "summary.json reports the released columns ($released)"
+run --out wall_split --set 'time.end="59 us"' --set time.through_wall_inertia=9
+run --out wall_split --set 'time.end="70 us"' --set time.through_wall_inertia=9 --restart
+check '[ $? -eq 0 ] && cmp -s wall_whole/history.csv wall_split/history.csv' \
+  "through-wall scaling: history.csv of the continued run equals the run in one go"
 
 # A stop by SIGTERM once the run is well under way, then a restart.
 "$bin" run "$case_toml" "${S[@]}" --out stop --set 'time.end="70 us"' >log.txt 2>&1 &

@@ -81,6 +81,12 @@ TEST(Deck, CoupledVentingNeedsTheGasRun) {
                {"deck.toml:5", "gas.solver", "squeezed", "\"finite_volume\""});
 }
 
+TEST(Deck, ThroughWallInertiaIsAFactorAndNotWithDamping) {
+  expect_error("[time]\nthrough_wall_inertia = 0.5\n", {"time.through_wall_inertia", "[1, 1000]"});
+  expect_error("[time]\nthrough_wall_inertia = 9\ndamping = \"1e3 1/s\"\n",
+               {"deck.toml:2", "time.through_wall_inertia", "time.damping", "allowed with damping: 1"});
+}
+
 TEST(Deck, SpringEndsNeedTheirStiffnessAndOnlyThem) {
   expect_error("[tube]\nends = \"spring\"\n",
                {"deck.toml:2", "tube.end_rotational_stiffness", "needs the springs' stiffness"});

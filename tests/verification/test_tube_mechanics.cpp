@@ -15,7 +15,10 @@
 //    pressure p. The follower load's area grows as (R_i + δ)/R_i, so the work it has done when the inner
 //    surface has moved out by δ is the potential Φ(δ) = p A [I0(δ) + I1(δ)/R_i], I0 = ∫ w, I1 = ∫ δ' w,
 //    w the release factor (1 to d/2, linear to 0 at d): whatever path δ(t) took, and constant once every
-//    particle is beyond d. Checked with d = 0 (w = 1) too, which fixes what the discretisation alone gives.
+//    particle is beyond d. Checked with d = 0 (w = 1) too, which fixes what the discretisation alone gives;
+//  * the through-wall mass scaling (time.through_wall_inertia, Olovsson et al. 2005): the step grows by at
+//    most the square root of the factor (D ≤ M ≤ s D), each step changes the momentum by exactly Δt Σ f,
+//    and a random velocity field stays bounded over 20,000 steps of the scaled step.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -415,4 +418,125 @@ TEST(Load, FlapReleaseWorkIsThePotentialOfTheTaper) {
   RecordProperty("no_release_work_rel_error", std::to_string(off.worst_rel));
   std::printf("flap release: W_ext vs Φ(δ) worst %.2e (no release %.2e); max mean δ %.2f mm, W %.4g J\n",
               on.worst_rel, off.worst_rel, 1e3 * on.delta_max_m, on.w_end);
+}
+
+TEST(Dynamic, ThroughWallInertiaIsStableAndKeepsMomentum) {
+  // time.through_wall_inertia = 9: the layers of a column move against each other with 9 times their inertia,
+  // the column's mean keeps its mass. The blend a_i <- (a_i + λ ā)/(1 + λ) keeps Σ m a = Σ f exactly, so each
+  // step changes the momentum by Δt Σ f to round-off; the larger step must stay stable over 20,000 steps (an
+  // unstable mode grows exponentially, efg_notes.md), and the scaled kinetic energy must close the balance.
+  const std::vector<std::string> base = {"tube.length=\"12 mm\"", "tube.ends=\"free\"",
+                                         "notch.enabled=false",   "particles.spacing=\"1.5 mm\"",
+                                         "time.end=\"1 s\"",      "probe=[]"};
+  auto with = [&](const std::string& s) {
+    auto v = base;
+    v.push_back("time.through_wall_inertia=" + s);
+    return v;
+  };
+  const double dt1 = Sim(with("1")).dt_crit;
+  Sim sim(with("9"));
+  EXPECT_GT(sim.dt_crit / dt1, 1.5) << "the step did not grow: " << dt1 << " -> " << sim.dt_crit;
+  EXPECT_LE(sim.dt_crit / dt1, 3.0 * (1 + 1e-3)) << "the step grew beyond sqrt(9)";
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 0.1);
+  std::vector<Eigen::Vector3d> v(sim.solid->size());
+  for (auto& vi : v) vi = Eigen::Vector3d(g(rng), g(rng), g(rng));
+  sim.solid->set_velocity(v);
+  const auto& s = *sim.solid;
+  auto momentum = [&]() {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < s.size(); ++i) p += s.particle_mass_kg(i) * s.velocity()[i];
+    return p;
+  };
+  auto force = [&]() {
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < s.size(); ++i) f += s.external_force()[i] - s.internal_force()[i];
+    return f;
+  };
+  double early = 0, late = 0, worst = 0, worst_dp = 0, f_scale = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d p0 = momentum(), f0 = force();
+    double fs = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) fs += s.internal_force()[i].norm();
+    sim.solid->step(sim.timers);
+    if (k > 0) {  // the first kick is half a step
+      worst_dp = std::max(worst_dp, (momentum() - p0 - s.time_step_s() * f0).norm());
+      f_scale = std::max(f_scale, s.time_step_s() * fs);
+    }
+    const auto& e = s.energies();
+    const double total = e.kinetic_J + e.strain_energy_J;
+    if (k < 2000) early = std::max(early, total);
+    if (k >= 18000) late = std::max(late, total);
+    if (k > 100) worst = std::max(worst, e.balance_error());
+  }
+  EXPECT_LT(worst_dp / f_scale, 1e-13) << "a step changed the momentum by other than dt times the net force";
+  EXPECT_LT(late / early, 1.02) << "energy envelope grew: a mode is unstable at the scaled step";
+  RecordProperty("step_growth", std::to_string(sim.dt_crit / dt1));
+  // (No balance check here: a random field fills the modes near the step's limit, whose kinetic energy at
+  // whole steps, from v_n = v_n−½ + ½Δt a_n, oscillates; the free-vibration test below checks the balance.)
+  RecordProperty("energy_error_max", std::to_string(worst));
+}
+
+TEST(Dynamic, FreeVibrationWithThroughWallInertiaConservesEnergyOver20000Steps) {
+  // As FreeVibrationConservesEnergyOver20000Steps, at time.through_wall_inertia = 9 with clamped rings and
+  // with pinned ones (coupled on their free axial component, reactions booked on the held ones). The balance
+  // "error" of leapfrog is the fluctuation of the kinetic energy taken at whole steps, ⅛Δt² aᵀMa, which
+  // grows as Δt² for the breathing mode: so the scaled run is compared at the lumped run's step, where any
+  // error of the scaled kinetic energy or of the reactions would show. (At its own step, 2.87 times longer,
+  // the clamped tube's error is 5.3e-3 against 6.7e-4: the Δt² growth, 2.87² = 8.2.)
+  for (const std::string ends : {"clamped", "pinned"}) {
+    auto deck = [&](const std::string& s, const std::string& safety) {
+      return std::vector<std::string>{"tube.length=\"12 mm\"",
+                                      "tube.ends=\"" + ends + "\"",
+                                      "notch.enabled=false",
+                                      "particles.spacing=\"1.5 mm\"",
+                                      "initial.radial_velocity=\"2 m/s\"",
+                                      "time.end=\"1 s\"",
+                                      "probe=[]",
+                                      "time.through_wall_inertia=" + s,
+                                      "time.safety=" + safety};
+    };
+    auto worst_error = [](Sim& sim) {
+      double worst = 0;
+      for (int k = 0; k < 20000; ++k) {
+        sim.solid->step(sim.timers);
+        if (k > 100) worst = std::max(worst, sim.solid->energies().balance_error());
+      }
+      return worst;
+    };
+    Sim lumped(deck("1", "0.8"));
+    const double dt9 = Sim(deck("9", "0.8")).dt_crit;
+    Sim same(deck("9", std::to_string(0.8 * lumped.dt_crit / dt9)));
+    const double e1 = worst_error(lumped), e_same = worst_error(same);
+    EXPECT_NEAR(same.solid->time_step_s() / lumped.solid->time_step_s(), 1.0, 1e-6);
+    EXPECT_LT(e1, 0.005) << "lumped, " << ends << " ends";
+    EXPECT_LT(e_same, 0.005) << "scaled at the lumped step, " << ends << " ends (lumped: " << e1 << ")";
+    RecordProperty("energy_error_lumped_" + ends, std::to_string(e1));
+    RecordProperty("energy_error_scaled_same_step_" + ends, std::to_string(e_same));
+    std::printf("%s: balance error lumped %.3g, scaled at the lumped step %.3g\n", ends.c_str(), e1, e_same);
+  }
+}
+
+TEST(Dynamic, ThroughWallInertiaIsStableWithPinnedEnds) {
+  // A pinned end ring is held radially and circumferentially, free axially: its columns are coupled on the
+  // axial component only, and the power iteration must see their axial through-wall modes, or the scaled
+  // step would be unstable there.
+  Sim sim({"tube.length=\"12 mm\"", "tube.ends=\"pinned\"", "notch.enabled=false",
+           "particles.spacing=\"1.5 mm\"", "time.end=\"1 s\"", "probe=[]", "time.through_wall_inertia=9"});
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0.0, 0.1);
+  std::vector<Eigen::Vector3d> v(sim.solid->size());
+  for (auto& vi : v) vi = Eigen::Vector3d(g(rng), g(rng), g(rng));
+  sim.solid->set_velocity(v);
+  double early = 0, late = 0, worst = 0;
+  for (int k = 0; k < 20000; ++k) {
+    sim.solid->step(sim.timers);
+    const auto& e = sim.solid->energies();
+    const double total = e.kinetic_J + e.strain_energy_J;
+    if (k < 2000) early = std::max(early, total);
+    if (k >= 18000) late = std::max(late, total);
+    if (k > 100) worst = std::max(worst, e.balance_error());
+  }
+  EXPECT_LT(late / early, 1.02) << "energy envelope grew: a mode is unstable at the scaled step";
+  RecordProperty("energy_error_max", std::to_string(worst));
 }

@@ -110,6 +110,9 @@ struct Case {
     double end_s, safety, damping_1_s;
     double max_step_reduction;  // after fracture; beyond it, selective mass scaling (Solid)
     MassScalingBound mass_scaling_bound;
+    // Inertia of each wall column's relative (through-wall) motion in multiples of the physical one; the
+    // column's translation keeps its mass (Olovsson et al. 2005 selective mass scaling; Solid).
+    double through_wall_inertia;
   } time{};
 
   struct {

@@ -387,6 +387,16 @@ std::vector<KeySpec> build_schema() {
       "lattice; most particles of a jittered one, `particles.jitter`): about 45 % less mass per broken link, "
       "as stable. The default from session 17; `own` reproduces the runs made before it. docs/theory.md §6.",
       [](Case& c, int v) { c.time.mass_scaling_bound = static_cast<MassScalingBound>(v); }));
+  s.push_back(real(
+      "time.through_wall_inertia", "1", closed(1.0, 1000.0),
+      "Selective mass scaling of the wall's columns (Olovsson, Simonsson & Unosson 2005): the motion of the "
+      "particles of one column (the layers at one lattice site) relative to the column's mean gets this "
+      "many times its inertia, the mean keeps its mass. The stable step, set by the stiff through-wall "
+      "modes, grows about as its square root until the in-plane modes limit it; membrane and beam response "
+      "keep their inertia, only the wall's rotary and through-thickness inertia grow (docs/theory.md). A "
+      "column that a broken link separates is released to lumped masses (its stiff members get mass). 1: "
+      "off. Not with time.damping.",
+      [](Case& c, double v) { c.time.through_wall_inertia = v; }));
   // [fracture]
   s.push_back(boolean("fracture.enabled", "false", "Break links between particles (issue 6).",
                       [](Case& c, bool v) { c.fracture.enabled = v; }));
@@ -931,6 +941,10 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
         at("particles.spacing"), "particles.spacing",
         fmt::format("{} m leaves fewer than 8 particles around or 4 along the tube; allowed: <= {} m",
                     format_number(c.particles.spacing_m), format_number(std::min(circumference / 8, L / 4))));
+  if (c.time.through_wall_inertia != 1 && c.time.damping_1_s != 0)
+    v.error(
+        at("time.through_wall_inertia"), "time.through_wall_inertia",
+        "with time.damping > 0: the damping is booked against the lumped masses; allowed with damping: 1");
   if (c.load.venting == Venting::coupled && c.load.source != LoadSource::gas)
     v.error(at("load.venting"), "load.venting",
             "\"coupled\" vents the live gas run, so it needs load.source = \"gas\"; allowed with other "

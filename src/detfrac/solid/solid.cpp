@@ -113,6 +113,12 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
     for (auto i : tube.downstream_end) fixed_[static_cast<std::size_t>(i)] = 2;
   for (std::size_t i = 0; i < n; ++i)
     if (fixed_[i]) fixed_list_.push_back(static_cast<std::int32_t>(i));
+  wall_lambda_ = c.time.through_wall_inertia - 1;
+  if (wall_lambda_ > 0) {
+    column_coupled_.assign(column_offset_.size() - 1, 0);
+    for (std::size_t k = 0; k + 1 < column_offset_.size(); ++k) couple_column(k);
+    acc_.assign(n, Eigen::Vector3d::Zero());
+  }
   if (c.tube.ends == TubeEnds::spring) {
     std::vector<std::uint8_t> is_inner(n, 0);
     for (auto i : inner_) is_inner[static_cast<std::size_t>(i)] = 1;
@@ -231,6 +237,21 @@ void Solid::hold(const std::vector<std::int32_t>& particles) {
     fixed_[k] = 1;
     v_half_[k].setZero();
   }
+  if (wall_lambda_ > 0)
+    for (auto i : particles) couple_column(static_cast<std::size_t>(column_of_[static_cast<std::size_t>(i)]));
+}
+
+void Solid::couple_column(std::size_t k) {
+  // Per Cartesian component M_c is the same matrix, so a column whose members are all held alike has each
+  // component either prescribed for all of them or free for all: blending, then constraining, is then the
+  // exact constrained update. A column of mixed constraints stays lumped.
+  const auto b = static_cast<std::size_t>(column_offset_[k]),
+             e = static_cast<std::size_t>(column_offset_[k + 1]);
+  bool uniform = true;
+  for (std::size_t q = b + 1; q < e; ++q)
+    uniform = uniform && fixed_[static_cast<std::size_t>(column_member_[q])] ==
+                             fixed_[static_cast<std::size_t>(column_member_[b])];
+  column_coupled_[k] = uniform && e - b > 1;
 }
 
 void Solid::set_positions(const std::vector<Eigen::Vector3d>& x) {
@@ -643,6 +664,48 @@ void Solid::scale_masses(const std::vector<std::size_t>& rows, double step_reduc
     }
 }
 
+void Solid::release_cut_columns(double step_reduction, bool book) {
+  const auto& broken = breaker_->broken();
+  const auto end = static_cast<std::int64_t>(broken.size());
+  const double allowed = step_reduction * step_reduction;
+  for (; links_seen_by_columns_ < end; ++links_seen_by_columns_) {
+    const auto& l = broken[static_cast<std::size_t>(links_seen_by_columns_)];
+    const auto k = static_cast<std::size_t>(column_of_[static_cast<std::size_t>(l.a)]);
+    if (column_of_[static_cast<std::size_t>(l.b)] != column_of_[static_cast<std::size_t>(l.a)] ||
+        !column_coupled_[k])
+      continue;
+    ++columns_released_;
+    const auto b = static_cast<std::size_t>(column_offset_[k]),
+               e = static_cast<std::size_t>(column_offset_[k + 1]);
+    if (book) {
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      double m = 0;
+      for (std::size_t q = b; q < e; ++q) {
+        const auto i = static_cast<std::size_t>(column_member_[q]);
+        p += mass_[i] * v_half_[i];
+        m += mass_[i];
+      }
+      for (std::size_t q = b; q < e; ++q) {
+        const auto i = static_cast<std::size_t>(column_member_[q]);
+        energy_.mass_scaling_J += 0.5 * wall_lambda_ * mass_[i] * (v_half_[i] - p / m).squaredNorm();
+      }
+    }
+    column_coupled_[k] = 0;
+    if (!book) continue;
+    for (std::size_t q = b; q < e; ++q) {
+      const auto J = static_cast<std::size_t>(column_member_[q]);
+      const double m_new = gershgorin_row(J) / (omega2_max_1_s2_ * allowed);
+      if (!(m_new > mass_[J])) continue;
+      const double m_old = mass_[J];
+      if (m_old == mass0_[J]) ++mass_scaled_;
+      energy_.mass_scaling_J += 0.5 * m_old * v_half_[J].squaredNorm() * (1 - m_old / m_new);
+      v_half_[J] *= m_old / m_new;
+      added_mass_kg_ += m_new - m_old;
+      mass_[J] = m_new;
+    }
+  }
+}
+
 void Solid::refresh_rows(const std::vector<std::size_t>& rows) {
   const auto& off = nbrs_.offset;
   const auto& idx = nbrs_.index;
@@ -857,6 +920,7 @@ void Solid::handle_fracture(PhaseTimers& timers) {
   dt_ = std::min(
       dt_, dt_base_ / std::min(case_.time.max_step_reduction, breaker_->gradient_growth() * correction_max_));
   scale_masses(rows, dt_base_ / dt_);
+  if (wall_lambda_ > 0) release_cut_columns(dt_base_ / dt_, true);
   const double U_before = strain_energy_;
   std::vector<Eigen::Vector3d> f_before;
   if (cohesive_ && !discs_.empty()) f_before = f_int_;
@@ -1111,6 +1175,11 @@ void Solid::restore_state(const StateArchive& a) {
       for (std::size_t i = 0; i < n; ++i) row_sums(i);
     if (detached_missing)
       for (std::size_t i = 0; i < n; ++i) detached_[i] = breaker_->damage(i) >= 1.0 ? 1 : 0;
+    // Which columns are still coupled is a function of the broken links: released again from all of them.
+    if (wall_lambda_ > 0) {
+      links_seen_by_columns_ = 0;
+      release_cut_columns(1.0, false);
+    }
     // The vent times are a function of the separated links: rebuilt from all of them (the minimum over the
     // same set, so the run continues bit for bit).
     if (!vent_time_s_.empty()) {
@@ -1134,7 +1203,7 @@ void Solid::step(PhaseTimers& timers) {
     forces_current_ = true;
   }
   if (steps_ == 0) {
-    double ke0 = 0;
+    double ke0 = wall_lambda_ > 0 ? column_relative_energy(v_half_) : 0.0;
     for (std::size_t i = 0; i < n; ++i) ke0 += 0.5 * mass_[i] * v_half_[i].squaredNorm();
     energy_.kinetic_J = ke0;
     energy_.strain_energy_J = strain_energy_;
@@ -1151,11 +1220,15 @@ void Solid::step(PhaseTimers& timers) {
     const double kick = steps_ == 0 ? 0.5 * dt : dt;
     const double a1 = 1 - 0.5 * c * kick, a2 = 1.0 / (1 + 0.5 * c * kick);
     const double vz = pulled_end_velocity(t_ + 0.5 * dt);
+    const bool coupled = wall_lambda_ > 0;
+    if (coupled) accelerations(acc_);
 #pragma omp parallel for schedule(static) reduction(+ : dw_int, dw_ext, dw_damp, dw_react, dw_coh)
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d v_old = v_half_[i];
       const Eigen::Vector3d fc = ties ? f_coh_[i] : Eigen::Vector3d::Zero();
-      Eigen::Vector3d v_new = a2 * (a1 * v_old + kick * (f_ext_[i] - f_int_[i] - fc) / mass_[i]);
+      Eigen::Vector3d v_new =
+          coupled ? Eigen::Vector3d(a2 * (a1 * v_old + kick * acc_[i]))
+                  : Eigen::Vector3d(a2 * (a1 * v_old + kick * (f_ext_[i] - f_int_[i] - fc) / mass_[i]));
       if (fixed_[i]) constrain(i, v_new, vz);
       v_half_[i] = v_new;
       const Eigen::Vector3d v_mid = 0.5 * (v_old + v_new);
@@ -1167,8 +1240,16 @@ void Solid::step(PhaseTimers& timers) {
       dw_coh += 0.5 * du.dot(fc);
       if (fixed_[i]) {
         // Reaction that enforced the constraint: m Δv/dt = f_ext − f_int − f_coh − c m v_mid + R.
-        const Eigen::Vector3d R =
+        Eigen::Vector3d R =
             mass_[i] * (v_new - v_old) / kick - f_ext_[i] + f_int_[i] + fc + c * mass_[i] * v_mid;
+        if (coupled) {
+          // Coupled: the lumped R is zero only summed over the column on its free components, where the
+          // members move differently; on a prescribed component (the same for the whole column) its sum is
+          // the exact one (1ᵀM_c = mᵀ). So only the prescribed components are booked.
+          Eigen::Vector3d free = Eigen::Vector3d::Ones();
+          constrain(i, free, 0.0);
+          R = R.cwiseProduct(Eigen::Vector3d::Ones() - free);
+        }
         dw_react += du.dot(R);
       }
       x_[i] += du;
@@ -1188,6 +1269,9 @@ void Solid::step(PhaseTimers& timers) {
   double ke = 0;
   {
     auto s = timers.scope("update");
+    const bool coupled = wall_lambda_ > 0;
+    if (coupled) accelerations(acc_);
+    const double vz_n = pulled_end_velocity(t_);
 #pragma omp parallel for schedule(static) reduction(+ : dw_int, dw_ext, dw_coh, ke)
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d du = dt * v_half_[i];
@@ -1195,11 +1279,16 @@ void Solid::step(PhaseTimers& timers) {
       dw_int += 0.5 * du.dot(f_int_[i]);
       dw_ext += 0.5 * du.dot(f_ext_[i]);
       dw_coh += 0.5 * du.dot(fc);
-      const Eigen::Vector3d v_n =
-          fixed_[i] ? v_half_[i]
-                    : Eigen::Vector3d(v_half_[i] + 0.5 * dt * (f_ext_[i] - f_int_[i] - fc) / mass_[i]);
+      Eigen::Vector3d v_n =
+          coupled ? Eigen::Vector3d(v_half_[i] + 0.5 * dt * acc_[i])
+                  : Eigen::Vector3d(v_half_[i] + 0.5 * dt * (f_ext_[i] - f_int_[i] - fc) / mass_[i]);
+      // A held particle's free components (a pinned ring moves axially) are at t_n like the others'; taking
+      // its v_n−½ whole (as before session 28) put a first-order error into the balance of pinned tubes.
+      if (fixed_[i]) constrain(i, v_n, vz_n);
       ke += 0.5 * mass_[i] * v_n.squaredNorm();
+      if (coupled) acc_[i] = v_n;  // for the columns' relative energy below
     }
+    if (coupled) ke += column_relative_energy(acc_);
   }
   energy_.kinetic_J = ke;
   energy_.strain_energy_J = strain_energy_;
@@ -1213,13 +1302,75 @@ void Solid::step(PhaseTimers& timers) {
   if (steps_ % 50 == 0) check_state();
 }
 
+void Solid::accelerations(std::vector<Eigen::Vector3d>& a) const {
+  const std::size_t n = a.size();
+  const bool ties = cohesive_ != nullptr;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    a[i] = (f_ext_[i] - f_int_[i] - (ties ? f_coh_[i] : Eigen::Vector3d::Zero())) / mass_[i];
+  blend_columns(a);
+}
+
+void Solid::blend_columns(std::vector<Eigen::Vector3d>& a) const {
+  const std::size_t n_cols = column_coupled_.size();
+  const double w = 1 / (1 + wall_lambda_), wl = wall_lambda_ * w;
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n_cols; ++k) {
+    if (!column_coupled_[k]) continue;
+    const auto b = static_cast<std::size_t>(column_offset_[k]),
+               e = static_cast<std::size_t>(column_offset_[k + 1]);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    double m = 0;
+    for (std::size_t q = b; q < e; ++q) {
+      const auto i = static_cast<std::size_t>(column_member_[q]);
+      f += mass_[i] * a[i];
+      m += mass_[i];
+    }
+    const Eigen::Vector3d a_mean = f / m;
+    for (std::size_t q = b; q < e; ++q) {
+      const auto i = static_cast<std::size_t>(column_member_[q]);
+      a[i] = w * a[i] + wl * a_mean;
+    }
+  }
+}
+
+double Solid::column_relative_energy(const std::vector<Eigen::Vector3d>& v) const {
+  const std::size_t n_cols = column_coupled_.size();
+  double e_J = 0;
+#pragma omp parallel for schedule(static) reduction(+ : e_J)
+  for (std::size_t k = 0; k < n_cols; ++k) {
+    if (!column_coupled_[k]) continue;
+    const auto b = static_cast<std::size_t>(column_offset_[k]),
+               e = static_cast<std::size_t>(column_offset_[k + 1]);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    double m = 0;
+    for (std::size_t q = b; q < e; ++q) {
+      const auto i = static_cast<std::size_t>(column_member_[q]);
+      p += mass_[i] * v[i];
+      m += mass_[i];
+    }
+    const Eigen::Vector3d v_mean = p / m;
+    for (std::size_t q = b; q < e; ++q) {
+      const auto i = static_cast<std::size_t>(column_member_[q]);
+      e_J += 0.5 * wall_lambda_ * mass_[i] * (v[i] - v_mean).squaredNorm();
+    }
+  }
+  return e_J;
+}
+
 double Solid::critical_time_step(int max_iterations) {
   const std::size_t n = x_.size();
   std::vector<Eigen::Vector3d> v(n), x(n), f0(n), f1(n), fe(n, Eigen::Vector3d::Zero());
   std::mt19937_64 rng(12345);
   std::normal_distribution<double> g;
-  for (std::size_t i = 0; i < n; ++i)
-    v[i] = fixed_[i] ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g(rng), g(rng), g(rng));
+  // With the through-wall scaling the partly held end rows (pinned: free axially) keep their free components,
+  // so that their through-wall modes, now coupled, are in the iteration; the lumped run keeps its old start
+  // (bit for bit).
+  const bool partial = wall_lambda_ > 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] = fixed_[i] && !partial ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g(rng), g(rng), g(rng));
+    if (fixed_[i] && partial) constrain(i, v[i], 0.0);
+  }
   compute_forces(x_, t_, f0, fe, nullptr, Mode::elastic_probe);
   const double scale = 1e-9;  // metres of perturbation: linear response, far above round-off
   double lambda = 0, lambda_prev = 0;
@@ -1228,18 +1379,22 @@ double Solid::critical_time_step(int max_iterations) {
     for (const auto& vi : v) vmax = std::max(vmax, vi.cwiseAbs().maxCoeff());
     for (std::size_t i = 0; i < n; ++i) x[i] = x_[i] + (scale / vmax) * v[i];
     compute_forces(x, t_, f1, fe, nullptr, Mode::elastic_probe);
-    double num = 0, den = 0;
+    double num = 0, den = wall_lambda_ > 0 ? 2 * column_relative_energy(v) : 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (fixed_[i]) continue;
+      if (fixed_[i] && !partial) continue;
       const Eigen::Vector3d Kv = (f1[i] - f0[i]) * (vmax / scale);
       num += v[i].dot(Kv);
       den += mass_[i] * v[i].squaredNorm();
       v[i] = Kv / mass_[i];  // next iterate: M⁻¹ K v
     }
+    if (wall_lambda_ > 0) blend_columns(v);
     // M⁻¹K v grows by ω²_max (~1e16 1/s²) per iteration: normalise to keep it finite.
     double vnew_max = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (fixed_[i]) v[i].setZero();
+      if (fixed_[i] && partial)
+        constrain(i, v[i], 0.0);
+      else if (fixed_[i])
+        v[i].setZero();
       vnew_max = std::max(vnew_max, v[i].cwiseAbs().maxCoeff());
     }
     for (auto& vi : v) vi /= vnew_max;

@@ -89,6 +89,7 @@ class Solid {
   const std::vector<Eigen::Vector3d>& velocity() const { return v_half_; }  // at t − dt/2
   const std::vector<Eigen::Matrix3d>& deformation_gradient() const { return F_; }
   const std::vector<Eigen::Vector3d>& external_force() const { return f_ext_; }  // the gas load, N
+  const std::vector<Eigen::Vector3d>& internal_force() const { return f_int_; }  // of the last evaluation, N
   // load.venting: the factor on the rigid-tube pressure at inner-surface particle `inner_k` (index into the
   // tube's inner list) at time t; 1 without venting.
   double vent_factor(std::size_t inner_k, double t_s) const;
@@ -109,6 +110,8 @@ class Solid {
   double mass_kg() const;  // of the material (without the mass added by mass scaling)
   // Mass added by selective mass scaling (time.max_step_reduction) so far, and on how many particles.
   double added_mass_kg() const { return added_mass_kg_; }
+  // Wall columns released from the through-wall mass scaling (time.through_wall_inertia) by broken links.
+  std::int64_t columns_released() const { return columns_released_; }
   std::int64_t mass_scaled_particles() const { return mass_scaled_; }
   // Particles eroded so far (fracture.erosion): failed material, stress-free and cut loose.
   std::int64_t eroded_particles() const { return eroded_count_; }
@@ -292,6 +295,28 @@ class Solid {
   // (θ, z), all layers, as CSR; column_of_[i] is i's column.
   std::vector<std::int32_t> column_of_, column_offset_, column_member_;
   std::vector<std::uint8_t> column_screen_;  // a member passed the local screen this step
+  // Through-wall mass scaling (time.through_wall_inertia = 1 + λ): M = (1+λ) diag(m) − λ m mᵀ/Σm on each
+  // coupled column, whose inverse is a_i ← (a_i + λ ā)/(1+λ) with ā = Σ f/Σ m (Sherman–Morrison): the
+  // column's mean acceleration is exact and its relative motion is slowed by 1+λ. A column whose members
+  // are held differently stays lumped (couple_column).
+  double wall_lambda_ = 0;
+  std::vector<std::uint8_t> column_coupled_;
+  std::vector<Eigen::Vector3d> acc_;  // scratch accelerations of the coupled step
+  void couple_column(std::size_t k);  // sets column_coupled_[k] from its members and their constraints
+  // a = M⁻¹ (f_ext − f_int − f_coh) with the columns' mass matrices.
+  void accelerations(std::vector<Eigen::Vector3d>& a) const;
+  // a_i (= f_i/m_i on entry) ← M⁻¹ f on every coupled column.
+  void blend_columns(std::vector<Eigen::Vector3d>& a) const;
+  // ½ λ Σ m_i |v_i − v̄|² over the coupled columns: the kinetic energy the scaling adds to the lumped one.
+  double column_relative_energy(const std::vector<Eigen::Vector3d>& v) const;
+  // A column whose members a broken link separates (a fragment cut loose, an eroded particle, a crack
+  // between layers) is released to lumped masses: coupling pieces that no longer touch would pass momentum
+  // between them. Its relative kinetic energy leaves the kinetic ledger (booked as mass scaling), and a
+  // member stiffer than the step allows a lumped particle gets mass by the `step` rule of scale_masses.
+  // `book` false: only the flags (a restart, whose masses and energies come from the checkpoint).
+  void release_cut_columns(double step_reduction, bool book);
+  std::int64_t links_seen_by_columns_ = 0;  // broken() entries release_cut_columns has looked at
+  std::int64_t columns_released_ = 0;
   struct Candidate {
     std::size_t i;
     double measure;
