@@ -678,16 +678,10 @@ void Solid::release_cut_columns(double step_reduction, bool book) {
     const auto b = static_cast<std::size_t>(column_offset_[k]),
                e = static_cast<std::size_t>(column_offset_[k + 1]);
     if (book) {
-      Eigen::Vector3d p = Eigen::Vector3d::Zero();
-      double m = 0;
+      const Eigen::Vector3d v_mean = column_mean(k, v_half_);
       for (std::size_t q = b; q < e; ++q) {
         const auto i = static_cast<std::size_t>(column_member_[q]);
-        p += mass_[i] * v_half_[i];
-        m += mass_[i];
-      }
-      for (std::size_t q = b; q < e; ++q) {
-        const auto i = static_cast<std::size_t>(column_member_[q]);
-        energy_.mass_scaling_J += 0.5 * wall_lambda_ * mass_[i] * (v_half_[i] - p / m).squaredNorm();
+        energy_.mass_scaling_J += 0.5 * wall_lambda_ * mass_[i] * (v_half_[i] - v_mean).squaredNorm();
       }
     }
     column_coupled_[k] = 0;
@@ -1311,6 +1305,17 @@ void Solid::accelerations(std::vector<Eigen::Vector3d>& a) const {
   blend_columns(a);
 }
 
+Eigen::Vector3d Solid::column_mean(std::size_t k, const std::vector<Eigen::Vector3d>& v) const {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  double m = 0;
+  for (auto q = column_offset_[k]; q < column_offset_[k + 1]; ++q) {
+    const auto i = static_cast<std::size_t>(column_member_[static_cast<std::size_t>(q)]);
+    p += mass_[i] * v[i];
+    m += mass_[i];
+  }
+  return p / m;
+}
+
 void Solid::blend_columns(std::vector<Eigen::Vector3d>& a) const {
   const std::size_t n_cols = column_coupled_.size();
   const double w = 1 / (1 + wall_lambda_), wl = wall_lambda_ * w;
@@ -1319,14 +1324,7 @@ void Solid::blend_columns(std::vector<Eigen::Vector3d>& a) const {
     if (!column_coupled_[k]) continue;
     const auto b = static_cast<std::size_t>(column_offset_[k]),
                e = static_cast<std::size_t>(column_offset_[k + 1]);
-    Eigen::Vector3d f = Eigen::Vector3d::Zero();
-    double m = 0;
-    for (std::size_t q = b; q < e; ++q) {
-      const auto i = static_cast<std::size_t>(column_member_[q]);
-      f += mass_[i] * a[i];
-      m += mass_[i];
-    }
-    const Eigen::Vector3d a_mean = f / m;
+    const Eigen::Vector3d a_mean = column_mean(k, a);
     for (std::size_t q = b; q < e; ++q) {
       const auto i = static_cast<std::size_t>(column_member_[q]);
       a[i] = w * a[i] + wl * a_mean;
@@ -1342,14 +1340,7 @@ double Solid::column_relative_energy(const std::vector<Eigen::Vector3d>& v) cons
     if (!column_coupled_[k]) continue;
     const auto b = static_cast<std::size_t>(column_offset_[k]),
                e = static_cast<std::size_t>(column_offset_[k + 1]);
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    double m = 0;
-    for (std::size_t q = b; q < e; ++q) {
-      const auto i = static_cast<std::size_t>(column_member_[q]);
-      p += mass_[i] * v[i];
-      m += mass_[i];
-    }
-    const Eigen::Vector3d v_mean = p / m;
+    const Eigen::Vector3d v_mean = column_mean(k, v);
     for (std::size_t q = b; q < e; ++q) {
       const auto i = static_cast<std::size_t>(column_member_[q]);
       e_J += 0.5 * wall_lambda_ * mass_[i] * (v[i] - v_mean).squaredNorm();

@@ -305,6 +305,8 @@ class Solid {
   void couple_column(std::size_t k);  // sets column_coupled_[k] from its members and their constraints
   // a = M⁻¹ (f_ext − f_int − f_coh) with the columns' mass matrices.
   void accelerations(std::vector<Eigen::Vector3d>& a) const;
+  // Σ m v / Σ m over column k's members: its mean velocity (or acceleration, for v = a).
+  Eigen::Vector3d column_mean(std::size_t k, const std::vector<Eigen::Vector3d>& v) const;
   // a_i (= f_i/m_i on entry) ← M⁻¹ f on every coupled column.
   void blend_columns(std::vector<Eigen::Vector3d>& a) const;
   // ½ λ Σ m_i |v_i − v̄|² over the coupled columns: the kinetic energy the scaling adds to the lumped one.
