@@ -654,14 +654,18 @@ void Solid::scale_masses(const std::vector<std::size_t>& rows, double step_reduc
                            omega2_max_1_s2_ * mass0_[J] > gersh0_[J];
       const double m_new = to_step ? gershgorin_row(J) / (omega2_max_1_s2_ * allowed)
                                    : mass0_[J] * gershgorin_row(J) / (gersh0_[J] * allowed);
-      if (!(m_new > mass_[J])) continue;
-      const double m_old = mass_[J];
-      if (m_old == mass0_[J]) ++mass_scaled_;
-      energy_.mass_scaling_J += 0.5 * m_old * v_half_[J].squaredNorm() * (1 - m_old / m_new);
-      v_half_[J] *= m_old / m_new;
-      added_mass_kg_ += m_new - m_old;
-      mass_[J] = m_new;
+      add_mass(J, m_new);
     }
+}
+
+void Solid::add_mass(std::size_t J, double m_new) {
+  if (!(m_new > mass_[J])) return;
+  const double m_old = mass_[J];
+  if (m_old == mass0_[J]) ++mass_scaled_;
+  energy_.mass_scaling_J += 0.5 * m_old * v_half_[J].squaredNorm() * (1 - m_old / m_new);
+  v_half_[J] *= m_old / m_new;
+  added_mass_kg_ += m_new - m_old;
+  mass_[J] = m_new;
 }
 
 void Solid::release_cut_columns(double step_reduction, bool book) {
@@ -688,14 +692,7 @@ void Solid::release_cut_columns(double step_reduction, bool book) {
     if (!book) continue;
     for (std::size_t q = b; q < e; ++q) {
       const auto J = static_cast<std::size_t>(column_member_[q]);
-      const double m_new = gershgorin_row(J) / (omega2_max_1_s2_ * allowed);
-      if (!(m_new > mass_[J])) continue;
-      const double m_old = mass_[J];
-      if (m_old == mass0_[J]) ++mass_scaled_;
-      energy_.mass_scaling_J += 0.5 * m_old * v_half_[J].squaredNorm() * (1 - m_old / m_new);
-      v_half_[J] *= m_old / m_new;
-      added_mass_kg_ += m_new - m_old;
-      mass_[J] = m_new;
+      add_mass(J, gershgorin_row(J) / (omega2_max_1_s2_ * allowed));
     }
   }
 }

@@ -302,6 +302,8 @@ class Solid {
   double wall_lambda_ = 0;
   std::vector<std::uint8_t> column_coupled_;
   std::vector<Eigen::Vector3d> acc_;  // scratch accelerations of the coupled step
+  // Raises J's mass to m_new if that is more, at fixed momentum, booking the kinetic energy it removes.
+  void add_mass(std::size_t J, double m_new);
   void couple_column(std::size_t k);  // sets column_coupled_[k] from its members and their constraints
   // a = M⁻¹ (f_ext − f_int − f_coh) with the columns' mass matrices.
   void accelerations(std::vector<Eigen::Vector3d>& a) const;
