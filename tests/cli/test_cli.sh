@@ -55,6 +55,14 @@ expect 3 "blow-up at particle" run "$src/cases/chao_2in.toml" --out blow --threa
   --set 'initial.radial_velocity="7000 m/s"' --set 'time.end="10 us"' --set 'probe=[]'
 grep -qF "last good state" err.txt || { echo "FAIL: the blow-up message lacks the last good state"; fail=1; }
 [ -s blow/particles.pvd ] && [ -s blow/summary.json ] || { echo "FAIL: a blow-up left no last good state"; fail=1; }
+# The energy balance as a blow-up check (time.max_energy_error): an instability that flings particles slower
+# than the wave speed shows only there. A healthy run's error (~1e-4 here) against a bound of 1e-9: exit 3
+# once the first 100 steps have passed, naming the error and the key, the last good state written.
+expect 3 "energy balance error" run "$src/cases/chao_2in.toml" --out blow_energy --threads 1 "${small[@]}" \
+  --set 'time.end="4 us"' --set time.max_energy_error=1e-9 --set 'probe=[]'
+grep -qF "time.max_energy_error" err.txt && grep -qF "last good state" err.txt ||
+  { echo "FAIL: the energy blow-up message lacks the key or the last good state"; fail=1; }
+[ -s blow_energy/particles.pvd ] && [ -s blow_energy/summary.json ] || { echo "FAIL: an energy blow-up left no last good state"; fail=1; }
 # Gas: a gas-only case checks and runs (coarse and short here), an uncalibrated fill is refused with exit 2.
 expect 0 "model CJ state" check "$src/cases/detonation_100kPa.toml"
 expect 2 "gas.cfl" check "$src/cases/detonation_100kPa.toml" --set gas.cfl=0.4

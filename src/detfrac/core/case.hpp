@@ -113,6 +113,9 @@ struct Case {
     // Inertia of each wall column's relative (through-wall) motion in multiples of the physical one; the
     // column's translation keeps its mass (Olovsson et al. 2005 selective mass scaling; Solid).
     double through_wall_inertia;
+    // A run whose energy balance error |KE + U + W_diss − W_ext − E_0| / scale passes this is stopped as a
+    // numerical blow-up (Solid::check_state): an instability that flings particles below the wave speed.
+    double max_energy_error;
   } time{};
 
   struct {

@@ -393,10 +393,19 @@ std::vector<KeySpec> build_schema() {
       "particles of one column (the layers at one lattice site) relative to the column's mean gets this "
       "many times its inertia, the mean keeps its mass. The stable step, set by the stiff through-wall "
       "modes, grows about as its square root until the in-plane modes limit it; membrane and beam response "
-      "keep their inertia, only the wall's rotary and through-thickness inertia grow (docs/theory.md). A "
-      "column that a broken link separates is released to lumped masses (its stiff members get mass). 1: "
-      "off. Not with time.damping.",
+      "keep their inertia, only the wall's rotary and through-thickness inertia grow (docs/theory.md). "
+      "1: off. Not with fracture (beside a crack the longer step is unstable; docs/theory.md) nor with "
+      "time.damping.",
       [](Case& c, double v) { c.time.through_wall_inertia = v; }));
+  s.push_back(real(
+      "time.max_energy_error", "0.1", closed(1e-12, 1e9),
+      "A run whose energy balance error (history.csv `energy_error`: |KE + U + dissipated - W_ext - E_0| "
+      "over the largest energy so far) passes this, after its first 100 steps, is stopped as a numerical "
+      "blow-up (exit 3, the last good state written): an instability that flings particles slower than the "
+      "dilatational wave speed, which the speed check misses, leaves its mark here. Runs under gas loads "
+      "stay below 3e-3; a white-noise velocity field, the worst case for leapfrog's measured energy, "
+      "reaches 0.05-0.07 (docs/theory.md §6); 1e9: off.",
+      [](Case& c, double v) { c.time.max_energy_error = v; }));
   // [fracture]
   s.push_back(boolean("fracture.enabled", "false", "Break links between particles (issue 6).",
                       [](Case& c, bool v) { c.fracture.enabled = v; }));
@@ -945,6 +954,13 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
     v.error(
         at("time.through_wall_inertia"), "time.through_wall_inertia",
         "with time.damping > 0: the damping is booked against the lumped masses; allowed with damping: 1");
+  if (c.time.through_wall_inertia != 1 && c.fracture.enabled)
+    v.error(
+        at("time.through_wall_inertia"), "time.through_wall_inertia",
+        "with fracture.enabled = true: beside a crack the columns' scaled inertia no longer holds the "
+        "longer step (a rebuilt row stiffens the columns' translation, whose inertia is not scaled: the "
+        "critical step of a cracked test tube fell to 0.60 of the intact one; docs/theory.md §6); allowed "
+        "with fracture: 1");
   if (c.load.venting == Venting::coupled && c.load.source != LoadSource::gas)
     v.error(at("load.venting"), "load.venting",
             "\"coupled\" vents the live gas run, so it needs load.source = \"gas\"; allowed with other "

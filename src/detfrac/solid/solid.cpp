@@ -668,35 +668,6 @@ void Solid::add_mass(std::size_t J, double m_new) {
   mass_[J] = m_new;
 }
 
-void Solid::release_cut_columns(double step_reduction, bool book) {
-  const auto& broken = breaker_->broken();
-  const auto end = static_cast<std::int64_t>(broken.size());
-  const double allowed = step_reduction * step_reduction;
-  for (; links_seen_by_columns_ < end; ++links_seen_by_columns_) {
-    const auto& l = broken[static_cast<std::size_t>(links_seen_by_columns_)];
-    const auto k = static_cast<std::size_t>(column_of_[static_cast<std::size_t>(l.a)]);
-    if (column_of_[static_cast<std::size_t>(l.b)] != column_of_[static_cast<std::size_t>(l.a)] ||
-        !column_coupled_[k])
-      continue;
-    ++columns_released_;
-    const auto b = static_cast<std::size_t>(column_offset_[k]),
-               e = static_cast<std::size_t>(column_offset_[k + 1]);
-    if (book) {
-      const Eigen::Vector3d v_mean = column_mean(k, v_half_);
-      for (std::size_t q = b; q < e; ++q) {
-        const auto i = static_cast<std::size_t>(column_member_[q]);
-        energy_.mass_scaling_J += 0.5 * wall_lambda_ * mass_[i] * (v_half_[i] - v_mean).squaredNorm();
-      }
-    }
-    column_coupled_[k] = 0;
-    if (!book) continue;
-    for (std::size_t q = b; q < e; ++q) {
-      const auto J = static_cast<std::size_t>(column_member_[q]);
-      add_mass(J, gershgorin_row(J) / (omega2_max_1_s2_ * allowed));
-    }
-  }
-}
-
 void Solid::refresh_rows(const std::vector<std::size_t>& rows) {
   const auto& off = nbrs_.offset;
   const auto& idx = nbrs_.index;
@@ -911,7 +882,6 @@ void Solid::handle_fracture(PhaseTimers& timers) {
   dt_ = std::min(
       dt_, dt_base_ / std::min(case_.time.max_step_reduction, breaker_->gradient_growth() * correction_max_));
   scale_masses(rows, dt_base_ / dt_);
-  if (wall_lambda_ > 0) release_cut_columns(dt_base_ / dt_, true);
   const double U_before = strain_energy_;
   std::vector<Eigen::Vector3d> f_before;
   if (cohesive_ && !discs_.empty()) f_before = f_int_;
@@ -1002,9 +972,38 @@ void Solid::check_state() {
     v2_max = std::max(v2_max, v_half_[i].squaredNorm());
   }
   const double limit_m_s = dilatational_m_s_;
-  if (finite && v2_max <= limit_m_s * limit_m_s) {
+  // The balance: the first steps are left out, where the energies are round-off small and the half-kick
+  // start dominates them (0.04-1 relative error in the first 10 steps of a Chao run, 7e-5 by step 100).
+  const double err = energy_.scale_J > 0 ? energy_.balance_error() : 0.0;
+  const bool balanced = steps_ < kBalanceSettleSteps || !(err > case_.time.max_energy_error);
+  if (finite && v2_max <= limit_m_s * limit_m_s && balanced) {
     save_good_state();
     return;
+  }
+  if (finite && v2_max <= limit_m_s * limit_m_s) {
+    // Where: the particle with the largest acceleration (an unstable mode grows its force fastest).
+    std::size_t worst = 0;
+    double a2_max = -1;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d f =
+          f_ext_[i] - f_int_[i] - (f_coh_.empty() ? Eigen::Vector3d::Zero() : f_coh_[i]);
+      const double a2 = f.squaredNorm() / (mass_[i] * mass_[i]);
+      if (a2 > a2_max) a2_max = a2, worst = i;
+    }
+    // (The row sums behind the Gershgorin bound exist where mass scaling can act: fracture on.)
+    const double G_over_m = mass0_.empty() ? 0.0 : gershgorin_row(worst) / mass_[worst];
+    throw NumericalError(fmt::format(
+        "blow-up: energy balance error {:.3g} above time.max_energy_error = {:.3g} at t = {:.6g} s, step {}; "
+        "the last good state is from t = {:.6g} s. Largest acceleration {:.3g} m/s^2 at particle {} (X = "
+        "({:.4g}, {:.4g}, {:.4g}) m, damage {:.2f}, mass {:.3g} x its own, Gershgorin bound G/m {:.3g} x the "
+        "step's omega^2{}); step {:.3g} s",
+        err, case_.time.max_energy_error, t_, steps_, good_t_, std::sqrt(a2_max), worst, X_[worst].x(),
+        X_[worst].y(), X_[worst].z(), breaker_ ? breaker_->damage(worst) : 0.0, mass_ratio(worst),
+        omega2_max_1_s2_ > 0 ? G_over_m / omega2_max_1_s2_ : 0.0,
+        wall_lambda_ > 0 ? (column_coupled_[static_cast<std::size_t>(column_of_[worst])] ? ", column coupled"
+                                                                                         : ", column lumped")
+                         : "",
+        dt_));
   }
   std::size_t worst = 0;
   double worst_v2 = -1;
@@ -1166,11 +1165,6 @@ void Solid::restore_state(const StateArchive& a) {
       for (std::size_t i = 0; i < n; ++i) row_sums(i);
     if (detached_missing)
       for (std::size_t i = 0; i < n; ++i) detached_[i] = breaker_->damage(i) >= 1.0 ? 1 : 0;
-    // Which columns are still coupled is a function of the broken links: released again from all of them.
-    if (wall_lambda_ > 0) {
-      links_seen_by_columns_ = 0;
-      release_cut_columns(1.0, false);
-    }
     // The vent times are a function of the separated links: rebuilt from all of them (the minimum over the
     // same set, so the run continues bit for bit).
     if (!vent_time_s_.empty()) {

@@ -110,8 +110,6 @@ class Solid {
   double mass_kg() const;  // of the material (without the mass added by mass scaling)
   // Mass added by selective mass scaling (time.max_step_reduction) so far, and on how many particles.
   double added_mass_kg() const { return added_mass_kg_; }
-  // Wall columns released from the through-wall mass scaling (time.through_wall_inertia) by broken links.
-  std::int64_t columns_released() const { return columns_released_; }
   std::int64_t mass_scaled_particles() const { return mass_scaled_; }
   // Particles eroded so far (fracture.erosion): failed material, stress-free and cut loose.
   std::int64_t eroded_particles() const { return eroded_count_; }
@@ -197,6 +195,7 @@ class Solid {
   // Largest stretch (singular value, or its inverse) of a rebuilt row's kinematic correction Fc kept; beyond
   // it the particle is cut loose.
   static constexpr double kMaxCorrection = 2.0;
+  static constexpr std::int64_t kBalanceSettleSteps = 100;  // check_state's balance waits this long
   double correction_max_ = 1.0;  // the largest kept so far (the step shrinks by it)
   // Whether particle i may place a disc with reference normal N now (Rayleigh bound, no parallel slices).
   bool may_crack(std::size_t i, const Eigen::Vector3d& N) const;
@@ -313,14 +312,6 @@ class Solid {
   void blend_columns(std::vector<Eigen::Vector3d>& a) const;
   // ½ λ Σ m_i |v_i − v̄|² over the coupled columns: the kinetic energy the scaling adds to the lumped one.
   double column_relative_energy(const std::vector<Eigen::Vector3d>& v) const;
-  // A column whose members a broken link separates (a fragment cut loose, an eroded particle, a crack
-  // between layers) is released to lumped masses: coupling pieces that no longer touch would pass momentum
-  // between them. Its relative kinetic energy leaves the kinetic ledger (booked as mass scaling), and a
-  // member stiffer than the step allows a lumped particle gets mass by the `step` rule of scale_masses.
-  // `book` false: only the flags (a restart, whose masses and energies come from the checkpoint).
-  void release_cut_columns(double step_reduction, bool book);
-  std::int64_t links_seen_by_columns_ = 0;  // broken() entries release_cut_columns has looked at
-  std::int64_t columns_released_ = 0;
   struct Candidate {
     std::size_t i;
     double measure;
