@@ -107,30 +107,48 @@ TEST(Dynamic, FreeVibrationConservesEnergyOver20000Steps) {
   RecordProperty("energy_error_max", std::to_string(worst));
 }
 
-TEST(Dynamic, RandomVelocityStaysBoundedOver20000Steps) {
-  Sim sim({"tube.length=\"12 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false",
-           "particles.spacing=\"1.5 mm\"", "time.end=\"1 s\"", "probe=[]"});
-  std::mt19937_64 rng(3);
+namespace {
+// The energy envelope of a random velocity field (0.1 m/s per component, seeded) over 20,000 steps.
+// Leapfrog's measured energy oscillates for modes near the stability limit, so envelopes are compared: the
+// largest energy of the first and of the last 2,000 steps. An unstable mode grows exponentially (the
+// non-variational hourglass penalty of efg_notes.md grew 250-fold over 20,000 steps). `step(k)` takes step k
+// (and may check around it); the balance error is read from step 100 on.
+struct Envelope {
+  double early = 0, late = 0, balance_max = 0;
+  double ratio() const { return late / early; }
+};
+template <class Step>
+Envelope random_velocity_envelope(Sim& sim, unsigned seed, Step&& step) {
+  std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0.0, 0.1);
   std::vector<Eigen::Vector3d> v(sim.solid->size());
   for (auto& vi : v) vi = Eigen::Vector3d(g(rng), g(rng), g(rng));
   sim.solid->set_velocity(v);
-  // Leapfrog's measured energy oscillates for modes near the stability limit, so compare envelopes: the
-  // largest energy of the first and of the last 2,000 steps. An unstable mode grows exponentially (the
-  // non-variational hourglass penalty of efg_notes.md grew 250-fold over 20,000 steps).
-  double early = 0, late = 0, umax = 0;
+  Envelope env;
   for (int k = 0; k < 20000; ++k) {
-    sim.solid->step(sim.timers);
+    step(k);
     const auto& e = sim.solid->energies();
     const double total = e.kinetic_J + e.strain_energy_J;
-    if (k < 2000) early = std::max(early, total);
-    if (k >= 18000) late = std::max(late, total);
+    if (k < 2000) env.early = std::max(env.early, total);
+    if (k >= 18000) env.late = std::max(env.late, total);
+    if (k > 100) env.balance_max = std::max(env.balance_max, e.balance_error());
+  }
+  return env;
+}
+}  // namespace
+
+TEST(Dynamic, RandomVelocityStaysBoundedOver20000Steps) {
+  Sim sim({"tube.length=\"12 mm\"", "tube.ends=\"clamped\"", "notch.enabled=false",
+           "particles.spacing=\"1.5 mm\"", "time.end=\"1 s\"", "probe=[]"});
+  double umax = 0;
+  const Envelope env = random_velocity_envelope(sim, 3, [&](int k) {
+    sim.solid->step(sim.timers);
     if (k % 1000 == 999)
       for (std::size_t i = 0; i < sim.solid->size(); ++i)
         umax = std::max(umax, (sim.solid->position()[i] - sim.solid->reference()[i]).norm());
-  }
-  EXPECT_LT(late / early, 1.02) << "energy envelope grew: a mode is unstable";
-  RecordProperty("energy_envelope_ratio", std::to_string(late / early));
+  });
+  EXPECT_LT(env.ratio(), 1.02) << "energy envelope grew: a mode is unstable";
+  RecordProperty("energy_envelope_ratio", std::to_string(env.ratio()));
   // A 0.1 m/s field in a tube ringing at tens of kHz moves by micrometres, never by a wall thickness.
   EXPECT_LT(umax, 1e-5);
 }
@@ -437,11 +455,6 @@ TEST(Dynamic, ThroughWallInertiaIsStableAndKeepsMomentum) {
   Sim sim(with("9"));
   EXPECT_GT(sim.dt_crit / dt1, 1.5) << "the step did not grow: " << dt1 << " -> " << sim.dt_crit;
   EXPECT_LE(sim.dt_crit / dt1, 3.0 * (1 + 1e-3)) << "the step grew beyond sqrt(9)";
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> g(0.0, 0.1);
-  std::vector<Eigen::Vector3d> v(sim.solid->size());
-  for (auto& vi : v) vi = Eigen::Vector3d(g(rng), g(rng), g(rng));
-  sim.solid->set_velocity(v);
   const auto& s = *sim.solid;
   auto momentum = [&]() {
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
@@ -453,8 +466,8 @@ TEST(Dynamic, ThroughWallInertiaIsStableAndKeepsMomentum) {
     for (std::size_t i = 0; i < s.size(); ++i) f += s.external_force()[i] - s.internal_force()[i];
     return f;
   };
-  double early = 0, late = 0, worst = 0, worst_dp = 0, f_scale = 0;
-  for (int k = 0; k < 20000; ++k) {
+  double worst_dp = 0, f_scale = 0;
+  const Envelope env = random_velocity_envelope(sim, 5, [&](int k) {
     const Eigen::Vector3d p0 = momentum(), f0 = force();
     double fs = 0;
     for (std::size_t i = 0; i < s.size(); ++i) fs += s.internal_force()[i].norm();
@@ -463,18 +476,13 @@ TEST(Dynamic, ThroughWallInertiaIsStableAndKeepsMomentum) {
       worst_dp = std::max(worst_dp, (momentum() - p0 - s.time_step_s() * f0).norm());
       f_scale = std::max(f_scale, s.time_step_s() * fs);
     }
-    const auto& e = s.energies();
-    const double total = e.kinetic_J + e.strain_energy_J;
-    if (k < 2000) early = std::max(early, total);
-    if (k >= 18000) late = std::max(late, total);
-    if (k > 100) worst = std::max(worst, e.balance_error());
-  }
+  });
   EXPECT_LT(worst_dp / f_scale, 1e-13) << "a step changed the momentum by other than dt times the net force";
-  EXPECT_LT(late / early, 1.02) << "energy envelope grew: a mode is unstable at the scaled step";
+  EXPECT_LT(env.ratio(), 1.02) << "energy envelope grew: a mode is unstable at the scaled step";
   RecordProperty("step_growth", std::to_string(sim.dt_crit / dt1));
   // (No balance check here: a random field fills the modes near the step's limit, whose kinetic energy at
   // whole steps, from v_n = v_n−½ + ½Δt a_n, oscillates; the free-vibration test below checks the balance.)
-  RecordProperty("energy_error_max", std::to_string(worst));
+  RecordProperty("energy_error_max", std::to_string(env.balance_max));
 }
 
 TEST(Dynamic, FreeVibrationWithThroughWallInertiaConservesEnergyOver20000Steps) {
@@ -523,20 +531,7 @@ TEST(Dynamic, ThroughWallInertiaIsStableWithPinnedEnds) {
   // step would be unstable there.
   Sim sim({"tube.length=\"12 mm\"", "tube.ends=\"pinned\"", "notch.enabled=false",
            "particles.spacing=\"1.5 mm\"", "time.end=\"1 s\"", "probe=[]", "time.through_wall_inertia=9"});
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> g(0.0, 0.1);
-  std::vector<Eigen::Vector3d> v(sim.solid->size());
-  for (auto& vi : v) vi = Eigen::Vector3d(g(rng), g(rng), g(rng));
-  sim.solid->set_velocity(v);
-  double early = 0, late = 0, worst = 0;
-  for (int k = 0; k < 20000; ++k) {
-    sim.solid->step(sim.timers);
-    const auto& e = sim.solid->energies();
-    const double total = e.kinetic_J + e.strain_energy_J;
-    if (k < 2000) early = std::max(early, total);
-    if (k >= 18000) late = std::max(late, total);
-    if (k > 100) worst = std::max(worst, e.balance_error());
-  }
-  EXPECT_LT(late / early, 1.02) << "energy envelope grew: a mode is unstable at the scaled step";
-  RecordProperty("energy_error_max", std::to_string(worst));
+  const Envelope env = random_velocity_envelope(sim, 7, [&](int) { sim.solid->step(sim.timers); });
+  EXPECT_LT(env.ratio(), 1.02) << "energy envelope grew: a mode is unstable at the scaled step";
+  RecordProperty("energy_error_max", std::to_string(env.balance_max));
 }
