@@ -89,7 +89,7 @@ TEST(Deck, ThroughWallInertiaIsAFactorAndNotWithDampingOrFracture) {
                {"deck.toml:2", "time.through_wall_inertia", "fracture.enabled", "allowed with fracture: 1"});
 }
 
-TEST(Deck, MaxEnergyErrorIsAPositiveFraction) {
+TEST(Deck, MaxEnergyErrorIsPositive) {
   expect_error("[time]\nmax_energy_error = 0\n", {"deck.toml:2", "time.max_energy_error", "[1e-12, 1e+09]"});
 }
 

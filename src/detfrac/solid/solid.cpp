@@ -976,11 +976,12 @@ void Solid::check_state() {
   // start dominates them (0.04-1 relative error in the first 10 steps of a Chao run, 7e-5 by step 100).
   const double err = energy_.scale_J > 0 ? energy_.balance_error() : 0.0;
   const bool balanced = steps_ < kBalanceSettleSteps || !(err > case_.time.max_energy_error);
-  if (finite && v2_max <= limit_m_s * limit_m_s && balanced) {
+  const bool bounded = finite && v2_max <= limit_m_s * limit_m_s;
+  if (bounded && balanced) {
     save_good_state();
     return;
   }
-  if (finite && v2_max <= limit_m_s * limit_m_s) {
+  if (bounded) {
     // Where: the particle with the largest acceleration (an unstable mode grows its force fastest).
     std::size_t worst = 0;
     double a2_max = -1;
