@@ -42,7 +42,9 @@ TEST(CjTaylor, FanIsACentredSimpleWave) {
     const double x = f * cj.U_m_s * t;
     const auto w = cj.state(x, t);
     EXPECT_NEAR(w.u_m_s - 2 * w.c_m_s / (g - 1), -2 * c3 / (g - 1), 1e-9 * c3) << f;
-    if (x / t >= c3) EXPECT_NEAR(w.u_m_s + w.c_m_s, x / t, 1e-9 * c3) << f;
+    if (x / t >= c3) {
+      EXPECT_NEAR(w.u_m_s + w.c_m_s, x / t, 1e-9 * c3) << f;
+    }
     EXPECT_DOUBLE_EQ(w.p_Pa, cj.pressure_Pa(x, t)) << f;
   }
   const auto front = cj.state(cj.U_m_s * t, t);
