@@ -5,12 +5,20 @@ summary's ligament_particles_*) from the runs' ligament_history.csv (written eve
 docs/outputs.md), side by side at chosen times, how long each side has stood, and a picture.
 
     /usr/bin/python3 scripts/validation/ligament_history.py DIR[=LABEL] ... [--at T1,T2,... (ms)]
-        [--markdown] [--png FILE]
+        [--markdown] [--png FILE] [--ensemble [--arrest-window W (ms, default 0.5)]]
 
 Rows are taken as the last row at or before T + 1 µs (the rows fall on the solid's steps, a few ns past the
 interval's multiples); "—" before the first row or past the last. "standing since" is the time of the last row whose value differs from the row before
 (the ligament never rises, so this is its last fall); a side severs when its ligament reaches 0. The intact
 tube's ligament (ligament_intact_particles_* of summary.json, 288 on the 140k Chao tube) scales the picture.
+
+--ensemble: runs that share a LABEL are members of one ensemble (the 140k Chao tube near its cracking threshold
+is chaotic: a change of the step's safety factor in the fourth digit, or a percent of load, moves it by more than
+the difference between the notches, docs/validation.md "Session 28"), and each ensemble gets a row per time:
+how many members reached it, how many of those had severed each side by then, and the median and range of each
+side's ligament. "standing" counts the members whose side, cracked but unsevered, has stood unchanged for at
+least the arrest window up to their last row (a finite window cannot prove arrest; the count says which members are
+candidates). The picture then colours by ensemble.
 """
 import json
 import sys
@@ -76,19 +84,87 @@ def markdown(runs, at_ms):
     return "\n".join(lines)
 
 
-def picture(runs, png):
+def groups(runs):
+    """The runs by label, in the order the labels first appear."""
+    out = {}
+    for r in runs:
+        out.setdefault(r["label"], []).append(r)
+    return out
+
+
+def standing(r, side, window_s):
+    """True if the side has cracked (its ligament below the intact one), is unsevered, and has stood unchanged
+    for at least window_s up to its last row. A side that never cracked is intact, not arrested."""
+    intact = r[f"intact_{side}"] or int(r[side][0])
+    v = r[side]
+    return bool(0 < v[-1] < intact
+            and r["t_s"][-1] - standing_since(r["t_s"], v) >= window_s - ROW_TOLERANCE_S)
+
+
+def ensemble_rows(runs, at_ms, window_ms):
+    """Per ensemble and time: dicts of label, n (members), t_ms, reached, and per side severed (count by then),
+    median, lo, hi (of the members that reached t). A last row per ensemble (t_ms None) takes each member at its
+    own last row and adds the standing count and the members' last times."""
+    rows = []
+    for label, members in groups(runs).items():
+        for t in list(at_ms) + [None]:
+            row = {"label": label, "n": len(members), "t_ms": t}
+            if t is None:
+                vals = {side: [int(r[side][-1]) for r in members] for side in ("up", "down")}
+                row["reached"] = len(members)
+                row["last_ms"] = [float(r["t_s"][-1] * 1e3) for r in members]
+                for side in ("up", "down"):
+                    row[f"{side}_standing"] = int(sum(standing(r, side, window_ms * 1e-3) for r in members))
+            else:
+                vals = {side: [v for v in (value_at(r["t_s"], r[side], t * 1e-3) for r in members) if v is not None]
+                        for side in ("up", "down")}
+                row["reached"] = len(vals["up"])
+            for side in ("up", "down"):
+                v = vals[side]
+                row[f"{side}_severed"] = sum(x <= 0 for x in v)
+                row[f"{side}_median"] = float(np.median(v)) if v else None
+                row[f"{side}_lo"] = min(v) if v else None
+                row[f"{side}_hi"] = max(v) if v else None
+            rows.append(row)
+    return rows
+
+
+def ensemble_markdown(rows, window_ms):
+    def side(r, s):
+        if not r["reached"]:
+            return "—"
+        med = r[f"{s}_median"]
+        text = f"{r[f'{s}_severed']} severed; {med:g} [{r[f'{s}_lo']}–{r[f'{s}_hi']}]"
+        if r["t_ms"] is None:
+            text += f"; {r[f'{s}_standing']} standing ≥ {window_ms:g} ms"
+        return text
+
+    lines = ["| ensemble | t (ms) | members there | upstream: severed; median [range] | downstream: the same |",
+             "|---|---|---|---|---|"]
+    for r in rows:
+        when = f"{r['t_ms']:g}" if r["t_ms"] is not None else \
+            "last row (" + ", ".join(f"{x:.3f}" for x in r["last_ms"]) + ")"
+        lines.append(f"| {r['label']} | {when} | {r['reached']} of {r['n']} | {side(r, 'up')} | {side(r, 'down')} |")
+    return "\n".join(lines)
+
+
+def picture(runs, png, by_ensemble=False):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(8, 4.5))
+    colour = {label: f"C{k}" for k, label in enumerate(groups(runs))}
+    labelled = set()
     for k, r in enumerate(runs):
-        c = f"C{k}"
+        c = colour[r["label"]] if by_ensemble else f"C{k}"
         for side, style in (("up", "-"), ("down", "--")):
             intact = r[f"intact_{side}"] or max(r[side][0], 1)
+            name = f"{r['label']}, {'upstream' if side == 'up' else 'downstream'}"
             ax.step(r["t_s"] * 1e3, r[side] / intact, style, where="post", color=c,
-                    label=f"{r['label']}, {'upstream' if side == 'up' else 'downstream'}")
+                    alpha=0.7 if by_ensemble else 1.0, label=None if name in labelled else name)
+            labelled.add(name)
     ax.axhline(0, color="k", lw=0.8)
     ax.set_xlabel("t (ms, solid clock)")
     ax.set_ylabel("ligament / intact ligament")
@@ -102,13 +178,13 @@ def picture(runs, png):
 
 
 def main(argv):
-    opts = {"--at": None, "--png": None}
+    opts = {"--at": None, "--png": None, "--arrest-window": "0.5"}
     args, k = [], 0
     while k < len(argv):
         if argv[k] in opts and k + 1 < len(argv):
             opts[argv[k]] = argv[k + 1]
             k += 2
-        elif argv[k] == "--markdown":
+        elif argv[k] in ("--markdown", "--ensemble"):
             k += 1
         else:
             args.append(argv[k])
@@ -121,6 +197,14 @@ def main(argv):
     except ValueError:
         print(f"ligament_history: --at {opts['--at']}: expected times in ms separated by commas", file=sys.stderr)
         return 2
+    try:
+        window_ms = float(opts["--arrest-window"])
+        if not window_ms > 0:
+            raise ValueError
+    except ValueError:
+        print(f"ligament_history: --arrest-window {opts['--arrest-window']}: expected a positive time in ms",
+              file=sys.stderr)
+        return 2
     runs = []
     for a in args:
         try:
@@ -128,7 +212,14 @@ def main(argv):
         except (OSError, ValueError, KeyError) as e:
             print(f"ligament_history: {a}: {e}", file=sys.stderr)
             return 1
-    if "--markdown" in argv:
+    if "--ensemble" in argv:
+        rows = ensemble_rows(runs, at_ms, window_ms)
+        if "--markdown" in argv:
+            print(ensemble_markdown(rows, window_ms))
+        else:
+            for row in rows:
+                print(json.dumps(row))
+    elif "--markdown" in argv:
         print(markdown(runs, at_ms))
     else:
         for r in runs:
@@ -141,7 +232,7 @@ def main(argv):
                 row[f"{side}_severed_s"] = severed_at(r["t_s"], r[side])
             print(json.dumps(row))
     if opts["--png"]:
-        picture(runs, opts["--png"])
+        picture(runs, opts["--png"], by_ensemble="--ensemble" in argv)
         print(f"wrote {opts['--png']}", file=sys.stderr)
     return 0
 

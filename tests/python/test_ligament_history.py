@@ -2,7 +2,10 @@
 """scripts/validation/ligament_history.py on two synthetic runs whose ligament histories are written by hand
 (rows a few ns past each 0.1 ms, as the solid's steps put them): the value at a time must be the last row at or
 before it, "—" before the first row and past the last; "standing since" the time of the last fall; a side
-severed from its first row at 0; the picture a PNG; bad --at exit 2, a missing folder exit 1.
+severed from its first row at 0; the picture a PNG; bad --at exit 2, a missing folder exit 1. With --ensemble,
+runs sharing a label are one ensemble: per time the members that reached it, the severed count and the median
+and range, and at the last rows the members standing (cracked, unsevered, unchanged for the window), worked out
+by hand from the rows below.
 Usage: test_ligament_history.py"""
 import json
 import subprocess
@@ -58,6 +61,34 @@ def main():
         lines = md.splitlines()
         check("table row of a", lines[2], "| a | 288 / 288 | 150 / 250 | — / — | 0.450 (150 / 240) | 0.300 / 0.400 |")
         check("table row of b", lines[3], "| run B | 100 / 50 | 0 / 20 | — / — | 0.300 (0 / 20) | severed 0.200 / 0.200 |")
+        c = Path(d) / "c"
+        write_run(c, [(1.0e-4 + eps, 288, 288), (2.0e-4 + eps, 288, 288)])  # never cracks
+        rc = lh.load(f"{c}=E")
+        ra_e = dict(ra, label="E")
+        rows = lh.ensemble_rows([ra_e, rb, rc], [0.2, 0.3], 0.1)
+        check("ensemble rows: two ensembles, two times and a last row each", len(rows), 6)
+        e02, e03, elast, b03, blast = rows[0], rows[1], rows[2], rows[4], rows[5]
+        check("E at 0.2 ms: both members there", (e02["label"], e02["reached"], e02["n"]), ("E", 2, 2))
+        check("E at 0.2 ms upstream median, range", (e02["up_median"], e02["up_lo"], e02["up_hi"]), (244.0, 200, 288))
+        check("E at 0.2 ms downstream median", e02["down_median"], 269.0)
+        check("E at 0.3 ms: c has not got there", (e03["reached"], e03["up_median"]), (1, 150.0))
+        check("E last rows: medians", (elast["up_median"], elast["down_median"]), (219.0, 264.0))
+        check("E standing: a upstream (0.15 ms >= 0.1), not c (intact), not a downstream (0.05)",
+              (elast["up_standing"], elast["down_standing"]), (1, 0))
+        check("B at 0.3 ms: upstream severed", (b03["up_severed"], b03["down_severed"]), (1, 0))
+        check("B standing: downstream (20 of 144 for 0.1 ms), not the severed upstream",
+              (blast["up_standing"], blast["down_standing"]), (0, 1))
+        emd = lh.ensemble_markdown(rows, 0.1).splitlines()
+        check("ensemble table row E 0.3 ms", emd[3], "| E | 0.3 | 1 of 2 | 0 severed; 150 [150–150] | 0 severed; 250 [250–250] |")
+        check("ensemble table last row of B", emd[7],
+              "| run B | last row (0.300) | 1 of 1 | 1 severed; 0 [0–0]; 0 standing ≥ 0.1 ms | "
+              "0 severed; 20 [20–20]; 1 standing ≥ 0.1 ms |")
+        r = subprocess.run([sys.executable, str(SCRIPT), f"{a}=E", f"{c}=E", "--ensemble", "--at", "0.2"],
+                           capture_output=True, text=True)
+        check("--ensemble JSON: a row per time and a last row", len(r.stdout.splitlines()), 2)
+        r = subprocess.run([sys.executable, str(SCRIPT), str(a), "--ensemble", "--arrest-window", "0"],
+                           capture_output=True, text=True)
+        check("--arrest-window 0 exits 2", r.returncode, 2)
         png = Path(d) / "lig.png"
         r = subprocess.run([sys.executable, str(SCRIPT), str(a), str(b), "--png", str(png)], capture_output=True,
                            text=True)
