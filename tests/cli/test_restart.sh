@@ -9,6 +9,8 @@
 #  * a run to 59 µs (after the first breaks), continued with --restart to 70 µs: history.csv (every step's
 #    energies and broken links) and crack_map.csv equal those of one run to 70 µs, and ligament_history.csv
 #    holds every row of it (and one more, the first leg's last frame);
+#  * the same with time.through_wall_inertia = 9 at 8 MPa, split between two column releases (the coupled
+#    columns, and the column sums of the column-translation bound, are rebuilt from the broken links);
 #  * SIGTERM during a run: exit 1, summary.json says "stopped", the checkpoint is written, and --restart
 #    finishes the run with the same history as the run in one go;
 #  * --restart with a changed deck key, or a finished run without a later time.end: exit 2 naming the cause,
@@ -44,6 +46,25 @@ check 'cmp -s whole/crack_map.csv split/crack_map.csv' "crack_map.csv of the con
 check '[ -s whole/ligament_history.csv ] && ! grep -vxFf split/ligament_history.csv whole/ligament_history.csv && [ $(wc -l < split/ligament_history.csv) -eq $(( $(wc -l < whole/ligament_history.csv) + 1 )) ]' \
   "ligament_history.csv of the continued run: every row of the run in one go, and the split's own frame"
 check 'grep -q "\"restarted\": true" split/summary.json' "summary.json records the restart"
+
+# The same with the through-wall mass scaling (time.through_wall_inertia): which columns are still coupled, and
+# the column sums the column-translation bound reads, are rebuilt on restart from the broken links, so the
+# continued run must again equal the run in one go. At 8 MPa the cracks cut loose fragments whose columns are
+# released (2 by 80 us, 3 by 90 us), so the split falls after a release and before another: the restart must
+# rebuild the released set and the column sums (a split at 80 us, not at 62 or 66, catches a restart that
+# keeps the intact sums), and release the next one itself.
+W=(--set 'load.pressure="8 MPa"' --set time.through_wall_inertia=9)
+run --out wall_whole --set 'time.end="90 us"' "${W[@]}"
+check '[ $? -eq 0 ]' "through-wall scaling: run in one go"
+released() { grep -o '"columns_released": [0-9]*' "$1/summary.json" | grep -o '[0-9]*$'; }
+run --out wall_split --set 'time.end="80 us"' "${W[@]}"
+before=$(released wall_split); all=$(released wall_whole)
+check '[ "${before:-0}" -gt 0 ] && [ "$before" -lt "${all:-0}" ]' \
+  "through-wall scaling: columns released before the split ($before) and after it ($all by 90 us)"
+run --out wall_split --set 'time.end="90 us"' "${W[@]}" --restart
+check '[ $? -eq 0 ] && cmp -s wall_whole/history.csv wall_split/history.csv && cmp -s wall_whole/crack_map.csv wall_split/crack_map.csv' \
+  "through-wall scaling: history.csv and crack_map.csv of the continued run equal the run in one go"
+check '[ -n "$all" ] && [ "$(released wall_split)" = "$all" ]' "through-wall scaling: the continued run releases the same columns"
 
 # A stop by SIGTERM once the run is well under way, then a restart.
 "$bin" run "$case_toml" "${S[@]}" --out stop --set 'time.end="70 us"' >log.txt 2>&1 &

@@ -81,12 +81,10 @@ TEST(Deck, CoupledVentingNeedsTheGasRun) {
                {"deck.toml:5", "gas.solver", "squeezed", "\"finite_volume\""});
 }
 
-TEST(Deck, ThroughWallInertiaIsAFactorAndNotWithDampingOrFracture) {
+TEST(Deck, ThroughWallInertiaIsAFactorAndNotWithDamping) {
   expect_error("[time]\nthrough_wall_inertia = 0.5\n", {"time.through_wall_inertia", "[1, 1000]"});
   expect_error("[time]\nthrough_wall_inertia = 9\ndamping = \"1e3 1/s\"\n",
                {"deck.toml:2", "time.through_wall_inertia", "time.damping", "allowed with damping: 1"});
-  expect_error("[time]\nthrough_wall_inertia = 9\n[fracture]\nenabled = true\n",
-               {"deck.toml:2", "time.through_wall_inertia", "fracture.enabled", "allowed with fracture: 1"});
 }
 
 TEST(Deck, MaxEnergyErrorIsPositive) {

@@ -521,13 +521,13 @@ TEST(Fracture, ParticleLeftWithoutBasisIsCutLoose) {
 
 namespace {
 struct CrackOutcome {
-  double critical_ratio, step_ratio, added_kg, damaged_kg;
+  double critical_ratio, step_ratio, added_kg, damaged_kg, intact_step_s = 0;
 };
 
 // The stretched tube with two tilted ring cracks through the lattice row of its mid-wall particle and the
 // next, over a quarter of the circumference, every layer: the row between them is a sliver. Returns the
 // critical step after the rebuild over the intact one (power iteration both), the step taken over the
-// intact one, the mass added and the mass of the particles that lost links.
+// intact one, the mass added, the mass of the particles that lost links and the intact critical step.
 CrackOutcome after_sliver_crack(const std::vector<std::string>& extra_sets) {
   std::vector<std::string> sets = kStretchedTube;
   sets.insert(sets.end(), extra_sets.begin(), extra_sets.end());
@@ -548,7 +548,7 @@ CrackOutcome after_sliver_crack(const std::vector<std::string>& extra_sets) {
   for (std::size_t i = 0; i < X.size(); ++i)
     if (sim.breaker->damage(i) > 0) damaged_kg += sim.c().material.density_kg_m3 * tube.volume_m3[i];
   return CrackOutcome{sim.solid->critical_time_step() / intact, sim.solid->time_step_s() / dt_base,
-                      sim.solid->added_mass_kg(), damaged_kg};
+                      sim.solid->added_mass_kg(), damaged_kg, intact};
 }
 }  // namespace
 
@@ -583,6 +583,45 @@ TEST(Fracture, MassScalingKeepsTheStepStableAfterCracking) {
       "%.3f with the step shortened by 1.5 (added %.3g %%)\n",
       free.critical_ratio, free.step_ratio, held.critical_ratio, 100 * held.added_kg / held.damaged_kg,
       part.critical_ratio, 100 * part.added_kg / part.damaged_kg);
+}
+
+// The through-wall scaling (time.through_wall_inertia = s) with fracture. The sliver's rebuilt rows stiffen
+// the translation of the coupled columns beside it, whose inertia is the lumped Σm, not s·m: before the
+// column-translation bound the critical step at s = 9, by power iteration, fell to 0.60 of the intact scaled
+// one with the step held (session 29). With it (and the per-particle bound against the relative inertia s·m)
+// the held step must stay stable within the power iteration's 5 %, at s = 3 and 9. The intact step must gain
+// more than nothing and at most √s (M_lumped ≤ M_scaled ≤ s M_lumped in the Loewner order, so ω²_max falls
+// by at most s; 2 % for the power iteration). The added mass can only grow with s (a longer step allows less
+// stiffening), and at s = 3, the factor the Chao ensembles use, it must stay within half again the lumped
+// tube's: more would buy the speed-up with inertia at the crack faces, which shortens cracks
+// (docs/validation.md "Regression run").
+TEST(Fracture, ThroughWallScalingKeepsTheStepStableAfterCracking) {
+  const CrackOutcome lumped = after_sliver_crack({"time.max_step_reduction=1"});
+  std::printf(
+      "lumped: intact step %.3g s; after the sliver cracks, critical step / intact %.3f, added mass %.3g %% "
+      "of the particles that lost links\n",
+      lumped.intact_step_s, lumped.critical_ratio, 100 * lumped.added_kg / lumped.damaged_kg);
+  double added_before = lumped.added_kg;
+  for (const double s : {3.0, 9.0}) {
+    const CrackOutcome scaled =
+        after_sliver_crack({"time.max_step_reduction=1", "time.through_wall_inertia=" + std::to_string(s)});
+    SCOPED_TRACE("through_wall_inertia = " + std::to_string(s));
+    const double gain = scaled.intact_step_s / lumped.intact_step_s;
+    EXPECT_GT(gain, 1.0);
+    EXPECT_LE(gain, 1.02 * std::sqrt(s)) << "the scaled step gained more than the inertia allows";
+    EXPECT_EQ(scaled.step_ratio, 1.0);
+    EXPECT_GT(scaled.critical_ratio, 0.95) << "the cracked scaled tube is stiffer than the held step allows";
+    EXPECT_GE(scaled.added_kg, added_before) << "a longer step needed less mass";
+    if (s == 3.0) {
+      EXPECT_LT(scaled.added_kg, 1.5 * lumped.added_kg) << "s = 3 buys its step with inertia at the cracks";
+    }
+    added_before = scaled.added_kg;
+    std::printf(
+        "s = %g: intact step %.3g s (%.3f x lumped, sqrt(s) = %.3f); after the sliver cracks, critical "
+        "step / intact %.3f, added mass %.3g %% of the particles that lost links\n",
+        s, scaled.intact_step_s, gain, std::sqrt(s), scaled.critical_ratio,
+        100 * scaled.added_kg / scaled.damaged_kg);
+  }
 }
 
 // time.mass_scaling_bound = "step": a particle is held to the larger of its own intact Gershgorin bound

@@ -394,8 +394,12 @@ std::vector<KeySpec> build_schema() {
       "many times its inertia, the mean keeps its mass. The stable step, set by the stiff through-wall "
       "modes, grows about as its square root until the in-plane modes limit it; membrane and beam response "
       "keep their inertia, only the wall's rotary and through-thickness inertia grow (docs/theory.md). "
-      "1: off. Not with fracture (beside a crack the longer step is unstable; docs/theory.md) nor with "
-      "time.damping.",
+      "1: off. With fracture the particles beside a crack get mass to hold the longer step (their motion "
+      "relative to the column and the column's translation are bounded apart; a column a broken link cuts is "
+      "released to lumped masses), more the larger the factor: 3 is the value for fracture runs (1.7 times "
+      "the step for a fifth more mass at the cracks than lumped in the sliver test; 9: 2.8 times the step "
+      "for "
+      "2.7 times the mass). Not with time.damping.",
       [](Case& c, double v) { c.time.through_wall_inertia = v; }));
   s.push_back(real(
       "time.max_energy_error", "0.1", closed(1e-12, 1e9),
@@ -954,13 +958,6 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
     v.error(
         at("time.through_wall_inertia"), "time.through_wall_inertia",
         "with time.damping > 0: the damping is booked against the lumped masses; allowed with damping: 1");
-  if (c.time.through_wall_inertia != 1 && c.fracture.enabled)
-    v.error(
-        at("time.through_wall_inertia"), "time.through_wall_inertia",
-        "with fracture.enabled = true: beside a crack the columns' scaled inertia no longer holds the "
-        "longer step (a rebuilt row stiffens the columns' translation, whose inertia is not scaled: the "
-        "critical step of a cracked test tube fell to 0.60 of the intact one; docs/theory.md §6); allowed "
-        "with fracture: 1");
   if (c.load.venting == Venting::coupled && c.load.source != LoadSource::gas)
     v.error(at("load.venting"), "load.venting",
             "\"coupled\" vents the live gas run, so it needs load.source = \"gas\"; allowed with other "

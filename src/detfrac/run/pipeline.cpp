@@ -972,6 +972,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     sj["critical_dt_s"] = dt_crit;
     sj["mass_kg"] = sol.mass_kg();
     sj["added_mass_kg"] = sol.added_mass_kg();  // time.max_step_reduction
+    if (c.time.through_wall_inertia != 1) sj["columns_released"] = sol.columns_released();
     sj["mass_scaled_particles"] = sol.mass_scaled_particles();
     sj["eroded_particles"] = sol.eroded_particles();  // fracture.erosion
     sj["linear_fallbacks"] = s.shapes.linear_fallbacks;

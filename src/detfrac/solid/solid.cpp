@@ -597,6 +597,21 @@ void Solid::attach_fracture(fracture::LinkBreaker* breaker, fracture::CohesiveZo
     gersh0_.resize(n);
     for (std::size_t j = 0; j < n; ++j) gersh0_[j] = gershgorin_row(j);
     scale_stamp_.assign(n, 0);
+    if (wall_lambda_ > 0) {
+      const std::size_t n_cols = column_coupled_.size();
+      unit_g_.assign(n_cols + n, Eigen::Vector3d::Zero());
+      unit_h_.assign(n_cols + n, 0.0);
+      unit_stamp_.assign(n_cols + n, 0);
+      row_g_.assign(n, Eigen::Vector3d::Zero());
+      row_h_.assign(n, 0.0);
+      row_stamp_.assign(n, 0);
+      col_grad_sum_.resize(n);
+      col_stab_sum_.resize(n);
+      for (std::size_t i = 0; i < n; ++i) column_row_sums(i);
+      column_gersh0_.assign(n_cols, 0.0);
+      for (std::size_t k = 0; k < n_cols; ++k)
+        if (column_coupled_[k]) column_gersh0_[k] = column_gershgorin(k);
+    }
   }
 }
 
@@ -650,6 +665,17 @@ void Solid::scale_masses(const std::vector<std::size_t>& rows, double step_reduc
       // intact frequency was far below what the step allows; `step` lets those stiffen up to omega_max^2.
       // (The own bound keeps the operation order of the code before the option: a run made with it stays
       // bit-identical, and the chaotic Chao runs stay reproducible.)
+      // A member of a coupled column (time.through_wall_inertia) moves relative to its column with the
+      // inertia (1+λ)m: its row sum bounds that relative motion against (1+λ)m (the column's mean motion is
+      // bound_column_translation's). The lumped particle keeps the arithmetic of the code before it.
+      if (wall_lambda_ > 0 && column_coupled_[static_cast<std::size_t>(column_of_[J])]) {
+        const double s_J = 1 + wall_lambda_;
+        const bool to_step = case_.time.mass_scaling_bound == MassScalingBound::step &&
+                             s_J * omega2_max_1_s2_ * mass0_[J] > gersh0_[J];
+        add_mass(J, to_step ? gershgorin_row(J) / (s_J * omega2_max_1_s2_ * allowed)
+                            : mass0_[J] * gershgorin_row(J) / (gersh0_[J] * allowed));
+        continue;
+      }
       const bool to_step = case_.time.mass_scaling_bound == MassScalingBound::step &&
                            omega2_max_1_s2_ * mass0_[J] > gersh0_[J];
       const double m_new = to_step ? gershgorin_row(J) / (omega2_max_1_s2_ * allowed)
@@ -666,6 +692,146 @@ void Solid::add_mass(std::size_t J, double m_new) {
   v_half_[J] *= m_old / m_new;
   added_mass_kg_ += m_new - m_old;
   mass_[J] = m_new;
+}
+
+std::vector<std::size_t> Solid::release_cut_columns(double step_reduction, bool book) {
+  std::vector<std::size_t> released;
+  const auto& broken = breaker_->broken();
+  const auto end = static_cast<std::int64_t>(broken.size());
+  const double allowed = step_reduction * step_reduction;
+  for (; links_seen_by_columns_ < end; ++links_seen_by_columns_) {
+    const auto& l = broken[static_cast<std::size_t>(links_seen_by_columns_)];
+    const auto k = static_cast<std::size_t>(column_of_[static_cast<std::size_t>(l.a)]);
+    if (column_of_[static_cast<std::size_t>(l.b)] != column_of_[static_cast<std::size_t>(l.a)] ||
+        !column_coupled_[k])
+      continue;
+    ++columns_released_;
+    released.push_back(k);
+    const auto b = static_cast<std::size_t>(column_offset_[k]),
+               e = static_cast<std::size_t>(column_offset_[k + 1]);
+    if (book) {
+      const Eigen::Vector3d v_mean = column_mean(k, v_half_);
+      for (std::size_t q = b; q < e; ++q) {
+        const auto i = static_cast<std::size_t>(column_member_[q]);
+        energy_.mass_scaling_J += 0.5 * wall_lambda_ * mass_[i] * (v_half_[i] - v_mean).squaredNorm();
+      }
+    }
+    column_coupled_[k] = 0;
+    if (!book) continue;
+    for (std::size_t q = b; q < e; ++q) {
+      const auto J = static_cast<std::size_t>(column_member_[q]);
+      add_mass(J, gershgorin_row(J) / (omega2_max_1_s2_ * allowed));
+    }
+  }
+  return released;
+}
+
+void Solid::column_row_sums(std::size_t I) {
+  const std::size_t n_cols = column_coupled_.size();
+  if (++unit_stamp_value_ == std::numeric_limits<std::int32_t>::max()) {
+    std::fill(unit_stamp_.begin(), unit_stamp_.end(), 0);
+    unit_stamp_value_ = 1;
+  }
+  thread_local std::vector<std::size_t> units;
+  units.clear();
+  for (auto k = nbrs_.offset[I]; k < nbrs_.offset[I + 1]; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const auto K = static_cast<std::size_t>(nbrs_.index[uk]);
+    const auto col = static_cast<std::size_t>(column_of_[K]);
+    const std::size_t u = column_coupled_[col] ? col : n_cols + K;
+    if (unit_stamp_[u] != unit_stamp_value_) {
+      unit_stamp_[u] = unit_stamp_value_;
+      unit_g_[u].setZero();
+      unit_h_[u] = 0;
+      units.push_back(u);
+    }
+    unit_g_[u] += shapes_.dN[uk];
+    unit_h_[u] += (K == I ? 1.0 : 0.0) - shapes_.N[uk];
+  }
+  double g = 0, h = 0;
+  for (auto u : units) {
+    g += unit_g_[u].norm();
+    h += std::abs(unit_h_[u]);
+  }
+  col_grad_sum_[I] = g;
+  col_stab_sum_[I] = h;
+}
+
+double Solid::column_gershgorin(std::size_t c) {
+  if (++row_stamp_value_ == std::numeric_limits<std::int32_t>::max()) {
+    std::fill(row_stamp_.begin(), row_stamp_.end(), 0);
+    row_stamp_value_ = 1;
+  }
+  thread_local std::vector<std::size_t> rows;
+  rows.clear();
+  for (auto q = column_offset_[c]; q < column_offset_[c + 1]; ++q) {
+    const auto J = static_cast<std::size_t>(column_member_[static_cast<std::size_t>(q)]);
+    // Row J of the column layout: entry k holds N_J(X_I), ∇N_J(X_I) for I = index[k].
+    for (auto k = nbrs_.offset[J]; k < nbrs_.offset[J + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const auto I = static_cast<std::size_t>(nbrs_.index[uk]);
+      if (row_stamp_[I] != row_stamp_value_) {
+        row_stamp_[I] = row_stamp_value_;
+        row_g_[I].setZero();
+        row_h_[I] = 0;
+        rows.push_back(I);
+      }
+      row_g_[I] += shapes_.dN_t[uk];
+      row_h_[I] += (I == J ? 1.0 : 0.0) - shapes_.N_t[uk];
+    }
+  }
+  double G = 0;
+  for (auto I : rows)
+    G += volume_[I] * (p_wave_modulus_Pa_ * row_stiffening_[I] * row_g_[I].norm() * col_grad_sum_[I] +
+                       stab_c_ * std::abs(row_h_[I]) * col_stab_sum_[I]);
+  return G;
+}
+
+void Solid::bound_column_translation(const std::vector<std::size_t>& rows,
+                                     const std::vector<std::size_t>& released, double step_reduction) {
+  const double allowed = step_reduction * step_reduction;
+  const std::size_t n_cols = column_coupled_.size();
+  if (++scale_stamp_value_ == std::numeric_limits<std::int32_t>::max()) {
+    std::fill(scale_stamp_.begin(), scale_stamp_.end(), 0);
+    scale_stamp_value_ = 1;
+  }
+  std::vector<std::size_t> touched;  // rows whose unit sums change
+  auto touch = [&](std::size_t I) {
+    if (scale_stamp_[I] == scale_stamp_value_) return;
+    scale_stamp_[I] = scale_stamp_value_;
+    touched.push_back(I);
+  };
+  for (auto I : rows) touch(I);
+  for (auto k : released)
+    for (auto q = column_offset_[k]; q < column_offset_[k + 1]; ++q) {
+      const auto J = static_cast<std::size_t>(column_member_[static_cast<std::size_t>(q)]);
+      for (auto e = nbrs_.offset[J]; e < nbrs_.offset[J + 1]; ++e)
+        touch(static_cast<std::size_t>(nbrs_.index[static_cast<std::size_t>(e)]));
+    }
+  for (auto I : touched) column_row_sums(I);
+  std::vector<std::uint8_t> seen(n_cols, 0);
+  for (auto I : touched)
+    for (auto e = nbrs_.offset[I]; e < nbrs_.offset[I + 1]; ++e) {
+      const auto c = static_cast<std::size_t>(
+          column_of_[static_cast<std::size_t>(nbrs_.index[static_cast<std::size_t>(e)])]);
+      if (seen[c] || !column_coupled_[c] || !(column_gersh0_[c] > 0)) continue;
+      seen[c] = 1;
+      double m = 0, m0 = 0;
+      for (auto q = column_offset_[c]; q < column_offset_[c + 1]; ++q) {
+        const auto J = static_cast<std::size_t>(column_member_[static_cast<std::size_t>(q)]);
+        m += mass_[J];
+        m0 += mass0_[J];
+      }
+      double bound = column_gersh0_[c] / m0;
+      if (case_.time.mass_scaling_bound == MassScalingBound::step) bound = std::max(bound, omega2_max_1_s2_);
+      const double m_new = column_gershgorin(c) / (bound * allowed);
+      if (!(m_new > m)) continue;
+      const double factor = m_new / m;
+      for (auto q = column_offset_[c]; q < column_offset_[c + 1]; ++q) {
+        const auto J = static_cast<std::size_t>(column_member_[static_cast<std::size_t>(q)]);
+        add_mass(J, factor * mass_[J]);
+      }
+    }
 }
 
 void Solid::refresh_rows(const std::vector<std::size_t>& rows) {
@@ -882,6 +1048,8 @@ void Solid::handle_fracture(PhaseTimers& timers) {
   dt_ = std::min(
       dt_, dt_base_ / std::min(case_.time.max_step_reduction, breaker_->gradient_growth() * correction_max_));
   scale_masses(rows, dt_base_ / dt_);
+  if (wall_lambda_ > 0)
+    bound_column_translation(rows, release_cut_columns(dt_base_ / dt_, true), dt_base_ / dt_);
   const double U_before = strain_energy_;
   std::vector<Eigen::Vector3d> f_before;
   if (cohesive_ && !discs_.empty()) f_before = f_int_;
@@ -1166,6 +1334,13 @@ void Solid::restore_state(const StateArchive& a) {
       for (std::size_t i = 0; i < n; ++i) row_sums(i);
     if (detached_missing)
       for (std::size_t i = 0; i < n; ++i) detached_[i] = breaker_->damage(i) >= 1.0 ? 1 : 0;
+    // Which columns are still coupled is a function of the broken links: released again from all of them,
+    // and the column sums follow the flags.
+    if (wall_lambda_ > 0) {
+      links_seen_by_columns_ = 0;
+      release_cut_columns(1.0, false);
+      for (std::size_t i = 0; i < n; ++i) column_row_sums(i);
+    }
     // The vent times are a function of the separated links: rebuilt from all of them (the minimum over the
     // same set, so the run continues bit for bit).
     if (!vent_time_s_.empty()) {

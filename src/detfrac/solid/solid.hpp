@@ -110,6 +110,8 @@ class Solid {
   double mass_kg() const;  // of the material (without the mass added by mass scaling)
   // Mass added by selective mass scaling (time.max_step_reduction) so far, and on how many particles.
   double added_mass_kg() const { return added_mass_kg_; }
+  // Wall columns released from the through-wall mass scaling (time.through_wall_inertia) by broken links.
+  std::int64_t columns_released() const { return columns_released_; }
   std::int64_t mass_scaled_particles() const { return mass_scaled_; }
   // Particles eroded so far (fracture.erosion): failed material, stress-free and cut loose.
   std::int64_t eroded_particles() const { return eroded_count_; }
@@ -312,6 +314,39 @@ class Solid {
   void blend_columns(std::vector<Eigen::Vector3d>& a) const;
   // ½ λ Σ m_i |v_i − v̄|² over the coupled columns: the kinetic energy the scaling adds to the lumped one.
   double column_relative_energy(const std::vector<Eigen::Vector3d>& v) const;
+  // A column whose members a broken link separates (a fragment cut loose, an eroded particle, a crack
+  // between layers) is released to lumped masses: coupling pieces that no longer touch would pass momentum
+  // between them. Its relative kinetic energy leaves the kinetic ledger (booked as mass scaling), and a
+  // member stiffer than the step allows a lumped particle gets mass by the `step` rule of scale_masses.
+  // `book` false: only the flags (a restart, whose masses and energies come from the checkpoint). Returns
+  // the columns released by this call.
+  std::vector<std::size_t> release_cut_columns(double step_reduction, bool book);
+  std::int64_t links_seen_by_columns_ = 0;  // broken() entries release_cut_columns has looked at
+  std::int64_t columns_released_ = 0;
+  // The column-translation bound of the through-wall scaling with fracture (docs/theory.md §6). A coupled
+  // column's mean motion keeps its lumped inertia Σm, so the per-particle bounds, which hold the relative
+  // motion (inertia (1+λ)m), do not bound it: a rebuilt row beside a crack stiffens the translation of the
+  // columns in its support, and the test tube's critical step fell to 0.60 of the intact one that way. On the
+  // space of motions rigid along each coupled column (lumped particles free), Gershgorin's theorem for the
+  // column-summed stiffness gives
+  //   G^c = Σ_I V_I [C s_I |g_c(I)| Σ_u |g_u(I)| + c |h_c(I)| Σ_u |h_u(I)|],
+  // g_c(I) = Σ_{J∈c} ∇N_J(X_I), h_c(I) = Σ_{J∈c} (δ_IJ − N_J(X_I)), u over the units of row I (coupled
+  // columns summed, lumped particles alone). Column c is held to max(G^c_0/Σm0, ω²_max)·s² like `step`,
+  // its members' masses raised by one factor (so the column's mass matrix keeps its form).
+  std::vector<double> col_grad_sum_, col_stab_sum_;  // per row I: Σ_u |g_u(I)|, Σ_u |h_u(I)|
+  std::vector<double> column_gersh0_;                // G^c of the intact tube per column (0: not coupled)
+  void column_row_sums(std::size_t I);
+  double column_gershgorin(std::size_t c);
+  // Rows whose column sums the change touched (rebuilt rows, and rows seeing a released column's members):
+  // their sums are refreshed and every coupled column in their supports is held to the bound.
+  void bound_column_translation(const std::vector<std::size_t>& rows,
+                                const std::vector<std::size_t>& released, double step_reduction);
+  std::vector<Eigen::Vector3d> unit_g_;  // scratch of column_row_sums, per unit (column or n_cols + particle)
+  std::vector<double> unit_h_;
+  std::vector<std::int32_t> unit_stamp_, row_stamp_;
+  std::int32_t unit_stamp_value_ = 0, row_stamp_value_ = 0;
+  std::vector<Eigen::Vector3d> row_g_;  // scratch of column_gershgorin, per row I
+  std::vector<double> row_h_;
   struct Candidate {
     std::size_t i;
     double measure;
