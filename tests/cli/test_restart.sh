@@ -56,6 +56,12 @@ check 'grep -q "\"restarted\": true" split/summary.json' "summary.json records t
 W=(--set 'load.pressure="8 MPa"' --set time.through_wall_inertia=9)
 run --out wall_whole --set 'time.end="90 us"' "${W[@]}"
 check '[ $? -eq 0 ]' "through-wall scaling: run in one go"
+# The energy ledger of the same run: mass added to a coupled column's member changes the column's relative
+# kinetic energy too, which add_mass books with the column's whole kinetic energy. Booking only the lumped
+# part left 2.0e-4 here (this run lumped: 3.4e-6; with the column's energy booked: 4.2e-5).
+emax=$(grep -o '"energy_error_max": [0-9.e+-]*' wall_whole/summary.json | grep -o '[0-9.e+-]*$')
+check 'awk -v e="${emax:-1}" "BEGIN { exit !(e + 0 < 1e-4) }"' \
+  "through-wall scaling: energy balance error max ${emax:-missing} < 1e-4 with mass added beside the cracks"
 released() { grep -o '"columns_released": [0-9]*' "$1/summary.json" | grep -o '[0-9]*$'; }
 run --out wall_split --set 'time.end="80 us"' "${W[@]}"
 before=$(released wall_split); all=$(released wall_whole)

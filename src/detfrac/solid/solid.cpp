@@ -688,10 +688,26 @@ void Solid::add_mass(std::size_t J, double m_new) {
   if (!(m_new > mass_[J])) return;
   const double m_old = mass_[J];
   if (m_old == mass0_[J]) ++mass_scaled_;
-  energy_.mass_scaling_J += 0.5 * m_old * v_half_[J].squaredNorm() * (1 - m_old / m_new);
+  // A member of a coupled column carries kinetic energy in the column's relative term too, which the mass
+  // changes: the ledger takes the column's whole kinetic energy before and after (lumped: the closed form).
+  const auto k = static_cast<std::size_t>(column_of_[J]);
+  const bool coupled = wall_lambda_ > 0 && column_coupled_[k];
+  const double ke_before_J = coupled ? column_kinetic_J(k, v_half_) : 0.0;
+  if (!coupled) energy_.mass_scaling_J += 0.5 * m_old * v_half_[J].squaredNorm() * (1 - m_old / m_new);
   v_half_[J] *= m_old / m_new;
   added_mass_kg_ += m_new - m_old;
   mass_[J] = m_new;
+  if (coupled) energy_.mass_scaling_J += ke_before_J - column_kinetic_J(k, v_half_);
+}
+
+double Solid::column_kinetic_J(std::size_t k, const std::vector<Eigen::Vector3d>& v) const {
+  const Eigen::Vector3d v_mean = column_mean(k, v);
+  double e_J = 0;
+  for (auto q = column_offset_[k]; q < column_offset_[k + 1]; ++q) {
+    const auto i = static_cast<std::size_t>(column_member_[static_cast<std::size_t>(q)]);
+    e_J += 0.5 * mass_[i] * (v[i].squaredNorm() + wall_lambda_ * (v[i] - v_mean).squaredNorm());
+  }
+  return e_J;
 }
 
 std::vector<std::size_t> Solid::release_cut_columns(double step_reduction, bool book) {

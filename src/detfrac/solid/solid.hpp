@@ -314,6 +314,8 @@ class Solid {
   void blend_columns(std::vector<Eigen::Vector3d>& a) const;
   // ½ λ Σ m_i |v_i − v̄|² over the coupled columns: the kinetic energy the scaling adds to the lumped one.
   double column_relative_energy(const std::vector<Eigen::Vector3d>& v) const;
+  // ½ Σ m_i |v_i|² + ½ λ Σ m_i |v_i − v̄|² over column k: its whole kinetic energy with the scaling.
+  double column_kinetic_J(std::size_t k, const std::vector<Eigen::Vector3d>& v) const;
   // A column whose members a broken link separates (a fragment cut loose, an eroded particle, a crack
   // between layers) is released to lumped masses: coupling pieces that no longer touch would pass momentum
   // between them. Its relative kinetic energy leaves the kinetic ledger (booked as mass scaling), and a
