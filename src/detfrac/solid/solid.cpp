@@ -647,13 +647,21 @@ double Solid::gershgorin_row(std::size_t J) const {
   return G;
 }
 
+namespace {
+// A new stamp value for a "visited" array: marks from earlier passes stay valid until the counter wraps, when
+// the array is cleared (so no pass need clear what it marked).
+void next_stamp(std::vector<std::int32_t>& stamp, std::int32_t& value) {
+  if (++value == std::numeric_limits<std::int32_t>::max()) {
+    std::fill(stamp.begin(), stamp.end(), 0);
+    value = 1;
+  }
+}
+}  // namespace
+
 void Solid::scale_masses(const std::vector<std::size_t>& rows, double step_reduction) {
   const double allowed = step_reduction * step_reduction;
   for (auto I : rows) row_sums(I);  // row_stiffening_ was set with the corrections (handle_fracture)
-  if (++scale_stamp_value_ == std::numeric_limits<std::int32_t>::max()) {
-    std::fill(scale_stamp_.begin(), scale_stamp_.end(), 0);
-    scale_stamp_value_ = 1;
-  }
+  next_stamp(scale_stamp_, scale_stamp_value_);
   for (auto I : rows)
     for (auto k = nbrs_.offset[I]; k < nbrs_.offset[I + 1]; ++k) {
       const auto J = static_cast<std::size_t>(nbrs_.index[static_cast<std::size_t>(k)]);
@@ -744,10 +752,7 @@ std::vector<std::size_t> Solid::release_cut_columns(double step_reduction, bool 
 
 void Solid::column_row_sums(std::size_t I) {
   const std::size_t n_cols = column_coupled_.size();
-  if (++unit_stamp_value_ == std::numeric_limits<std::int32_t>::max()) {
-    std::fill(unit_stamp_.begin(), unit_stamp_.end(), 0);
-    unit_stamp_value_ = 1;
-  }
+  next_stamp(unit_stamp_, unit_stamp_value_);
   thread_local std::vector<std::size_t> units;
   units.clear();
   for (auto k = nbrs_.offset[I]; k < nbrs_.offset[I + 1]; ++k) {
@@ -774,10 +779,7 @@ void Solid::column_row_sums(std::size_t I) {
 }
 
 double Solid::column_gershgorin(std::size_t c) {
-  if (++row_stamp_value_ == std::numeric_limits<std::int32_t>::max()) {
-    std::fill(row_stamp_.begin(), row_stamp_.end(), 0);
-    row_stamp_value_ = 1;
-  }
+  next_stamp(row_stamp_, row_stamp_value_);
   thread_local std::vector<std::size_t> rows;
   rows.clear();
   for (auto q = column_offset_[c]; q < column_offset_[c + 1]; ++q) {
@@ -807,10 +809,7 @@ void Solid::bound_column_translation(const std::vector<std::size_t>& rows,
                                      const std::vector<std::size_t>& released, double step_reduction) {
   const double allowed = step_reduction * step_reduction;
   const std::size_t n_cols = column_coupled_.size();
-  if (++scale_stamp_value_ == std::numeric_limits<std::int32_t>::max()) {
-    std::fill(scale_stamp_.begin(), scale_stamp_.end(), 0);
-    scale_stamp_value_ = 1;
-  }
+  next_stamp(scale_stamp_, scale_stamp_value_);
   std::vector<std::size_t> touched;  // rows whose unit sums change
   auto touch = [&](std::size_t I) {
     if (scale_stamp_[I] == scale_stamp_value_) return;
