@@ -5,7 +5,10 @@
 //  * the law: an opening s along the pattern gives the force (1 − s/q_c) R_k, and the tie opens fully at
 //    s = q_c;
 //  * a tie shut past its unloading branch (q < q_max − q_u) carries nothing, and one shut a whole q_c further
-//    is dropped as open.
+//    is dropped as open;
+//  * the work booked per tie is the area under its force–opening path: ½ (1 − D) |R| q_u given back when it
+//    shuts (returned_J), the softening's |R| q_c (D − D²/2) absorbed when it opens, and a tie whose unloading
+//    branch is longer than 2 q_c gives back more than its G_c A and is reported as a source once.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -110,4 +113,60 @@ TEST(Cohesive, ATieShutByACriticalOpeningPastItsUnloadingBranchIsDropped) {
     EXPECT_EQ(z.ties().front().dropped, past > 1);
     EXPECT_EQ(z.dropped(), past > 1 ? 1u : 0u);
   }
+}
+
+namespace {
+
+// Drives the tie along q_k = q_from + (q_to − q_from) k/steps, k = 1..steps.
+void sweep(CohesiveZones& z, const CohesiveTie& t, double q_from, double q_to, int steps) {
+  for (int k = 1; k <= steps; ++k) apply_tie(z, moved(t, q_from + (q_to - q_from) * k / steps));
+}
+
+}  // namespace
+
+TEST(Cohesive, ATieShutFromFullForceGivesBackHalfItsForceTimesTheUnloadingLength) {
+  CohesiveZones z(kG);
+  z.insert(box_tie());
+  const auto& t = z.ties().front();
+  const double nR = t.norm_N, qu = t.q_unload_m;
+  EXPECT_NEAR(z.branch_potential_J(), 0.5 * nR * qu, 1e-12 * nR * qu);
+  // To −q_u in 1000 steps, then on to −1.5 q_u (short of the drop at −q_u − q_c): the force is linear in q
+  // on each side of the kink at −q_u, where a step ends, so the trapezoid is exact.
+  sweep(z, t, 0.0, -qu, 1000);
+  sweep(z, t, -qu, -1.5 * qu, 500);
+  EXPECT_FALSE(t.open);
+  EXPECT_NEAR(z.returned_J(), 0.5 * nR * qu, 1e-9 * nR * qu);
+  EXPECT_NEAR(t.work_J, -0.5 * nR * qu, 1e-9 * nR * qu) << "a net source: no physical state held it";
+  EXPECT_EQ(z.take_sources().size(), 0u) << "q_u = 0.1 q_c: ½ |R| q_u is a tenth of G_c A";
+}
+
+TEST(Cohesive, OpenedThenShutTheTieKeepsWhatItDissipatedLessWhatTheBranchGivesBack) {
+  CohesiveZones z(kG);
+  z.insert(box_tie());
+  const auto& t = z.ties().front();
+  const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.3;
+  sweep(z, t, 0.0, D * qc, 3000);
+  EXPECT_NEAR(t.work_J, nR * qc * (D - 0.5 * D * D), 1e-6 * nR * qc) << "softening, (1 − q/q_c)|R| dq";
+  EXPECT_NEAR(z.returned_J(), 0.0, 1e-12 * nR * qc);
+  sweep(z, t, D * qc, D * qc - qu, 1000);
+  EXPECT_NEAR(z.returned_J(), 0.5 * (1 - D) * nR * qu, 1e-9 * nR * qc);
+  EXPECT_NEAR(t.work_J, z.dissipated_J() - 0.5 * (1 - D) * nR * qu, 1e-6 * nR * qc);
+}
+
+TEST(Cohesive, ATieWhoseBranchGivesBackMoreThanItsFractureEnergyIsReportedOnce) {
+  CohesiveZones z(kG);
+  auto tie = box_tie();
+  const double nR = std::sqrt(8.0) * 100.0, qc = 2 * kG * tie.area_m2 / nR;
+  tie.q_stable_m = 3 * qc;  // ½ |R| q_u = 3 G_c A
+  z.insert(tie);
+  const auto& t = z.ties().front();
+  ASSERT_NEAR(t.q_unload_m, 3 * qc, 1e-15);
+  sweep(z, t, 0.0, -0.3 * qc, 30);  // gives back 0.3 |R| q_c − ½ 0.09 |R| q_c / 3 = 0.285 |R| q_c < G_c A
+  EXPECT_EQ(z.take_sources().size(), 0u);
+  sweep(z, t, -0.3 * qc, -1.5 * qc, 120);  // 1.5 − 0.375 = 1.125 |R| q_c > ½ |R| q_c = G_c A
+  const auto s = z.take_sources();
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0], 0u);
+  sweep(z, t, -1.5 * qc, -2.0 * qc, 50);
+  EXPECT_EQ(z.take_sources().size(), 0u) << "reported once";
 }

@@ -393,6 +393,16 @@ TEST(Fracture, CohesiveNotchedTubeDissipatesTheFractureEnergy) {
   // The work done on the ties covers the energy dissipated by the opened ones (the rest holds in ties
   // still softening or unloaded).
   EXPECT_GE(sim.solid->energies().cohesive_J, 0.99 * Gc * opened_area);
+  // The ties' own shares of that work add up to it: the leapfrog books ½ du·(f_n + f_n+1) and a tie's force
+  // is s R with R·du = |R| dq, so each tie's share is the trapezoid ½ (s_n + s_n+1) |R| Δq. That is an
+  // identity but on the steps where the mass scaling adds mass to a tie's particle: it rescales v_n+½ at
+  // fixed momentum within the step, so the closing half-kick books ½ f·Δt v' for a displacement Δt v made
+  // with v, a difference of the order of Δm/m on those particles (2.3e-5 of the work here, measured).
+  double tie_work = 0;
+  for (const auto& t : coh.ties()) tie_work += t.work_J;
+  EXPECT_NEAR(tie_work, sim.solid->energies().cohesive_J, 1e-3 * std::abs(sim.solid->energies().cohesive_J));
+  std::printf("ties: work %.6g J summed per tie (booked %.6g J), given back %.3g J\n", tie_work,
+              sim.solid->energies().cohesive_J, coh.returned_J());
   // Every tie's unloading stiffness is stable at the step: the rank-one K = R Rᵀ/(|R| q_u) has the single
   // eigenvalue ω² = Σ |R_i|²/m_i / (|R| q_u) of M⁻¹K, held to ω Δt ≤ kTieOmegaDt; with q_u = 0.1 q_c alone
   // some ties would pass it (what made a 140k Chao run blow up).

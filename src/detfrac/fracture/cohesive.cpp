@@ -34,31 +34,58 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     q /= t.norm_N;
     t.q_max_m = std::max(t.q_max_m, q);
     const double D = t.q_max_m / t.q_critical_m;
-    if (D >= 1) {
-      t.open = true;
-      ++opened_;
-      opened.emplace_back(t.link_begin, t.link_end);
-      continue;
-    }
     const double qu = t.q_unload_m;
-    if (q < t.q_max_m - qu - t.q_critical_m) {
-      // Shut past its unloading branch by a whole critical opening: the faces have moved across the pattern
-      // (interpenetrated, or torn out of its plane), where the tie carries nothing, by the law's own length
-      // scale. It is dropped as open (no force to release: φ = 0 here), and will not reload.
-      t.open = t.dropped = true;
+    const bool opens = D >= 1;
+    // Shut past its unloading branch by a whole critical opening: the faces have moved across the pattern
+    // (interpenetrated, or torn out of its plane), where the tie carries nothing, by the law's own length
+    // scale. It is dropped as open (no force to release: φ = 0 here), and will not reload.
+    const bool drops = !opens && q < t.q_max_m - qu - t.q_critical_m;
+    const double scale = opens || drops ? 0.0 : (1 - D) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+    book_work(t, q, scale);
+    if (opens || drops) {
+      t.open = true;
+      t.dropped = drops;
       ++opened_;
-      ++dropped_;
+      dropped_ += drops;
       opened.emplace_back(t.link_begin, t.link_end);
       continue;
     }
-    const double phi = std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
-    const double scale = (1 - D) * phi;
     if (scale > 0)
       for (std::size_t k = 0; k < t.particle.size(); ++k)
         f[static_cast<std::size_t>(t.particle[k])] += scale * t.force_N[k];
     active_[keep++] = active_[a];
   }
   active_.resize(keep);
+}
+
+void CohesiveZones::book_work(CohesiveTie& t, double q, double scale) {
+  if (t.prev_known) {
+    const double dw = 0.5 * (t.scale_prev + scale) * t.norm_N * (q - t.q_prev_m);
+    t.work_J += dw;
+    if (dw < 0) returned_J_ -= dw;
+    if (!t.source_reported && t.work_J < -energy_J_m2_ * t.area_m2) {
+      t.source_reported = true;
+      sources_.push_back(static_cast<std::size_t>(&t - ties_.data()));
+    }
+  }
+  t.q_prev_m = q;
+  t.scale_prev = scale;
+  t.prev_known = true;
+}
+
+double CohesiveZones::branch_potential_J() const {
+  double e = 0;
+  for (auto k : active_) {
+    const auto& t = ties_[k];
+    e += 0.5 * (1 - t.q_max_m / t.q_critical_m) * t.norm_N * t.q_unload_m;
+  }
+  return e;
+}
+
+std::vector<std::size_t> CohesiveZones::take_sources() {
+  std::vector<std::size_t> s;
+  s.swap(sources_);
+  return s;
 }
 
 double CohesiveZones::dissipated_J() const {
@@ -90,6 +117,15 @@ void CohesiveZones::save_state(StateArchive& a) const {
   a.put("cohesive.tie_norm_qc_qmax_area_qu", std::move(scalars), 5);
   a.put("cohesive.tie_links_open", std::move(links), 3);
   a.put_int("cohesive.opened", static_cast<std::int64_t>(opened_));
+  std::vector<double> work;
+  std::vector<std::int64_t> reported;
+  for (const auto& t : ties_) {
+    work.push_back(t.work_J);
+    reported.push_back(t.source_reported ? 1 : 0);
+  }
+  a.put("cohesive.tie_work_J", std::move(work));
+  a.put("cohesive.tie_source_reported", std::move(reported));
+  a.put_scalar("cohesive.returned_J", returned_J_);
 }
 
 double CohesiveZones::stable_unload_length(const CohesiveTie& tie, const std::vector<double>& mass_kg,
@@ -145,6 +181,21 @@ void CohesiveZones::restore_state(const StateArchive& a, const std::vector<doubl
     ties_.push_back(std::move(t));
   }
   opened_ = static_cast<std::size_t>(a.get_int("cohesive.opened"));
+  // The tie's q and s at its last call are those at the restored positions, which the first call after the
+  // restart sees unchanged; so it books nothing and sets them. Checkpoints before session 34 lack the work
+  // per tie: it counts from the restart on.
+  const bool has_work = a.has("cohesive.tie_work_J");
+  const auto* work = has_work ? &a.get<double>("cohesive.tie_work_J", 1, T) : nullptr;
+  const auto* reported = has_work ? &a.get<std::int64_t>("cohesive.tie_source_reported", 1, T) : nullptr;
+  for (std::size_t d = 0; d < T; ++d) {
+    ties_[d].prev_known = false;
+    if (has_work) {
+      ties_[d].work_J = (*work)[d];
+      ties_[d].source_reported = (*reported)[d] != 0;
+    }
+  }
+  returned_J_ = a.has("cohesive.returned_J") ? a.get_scalar("cohesive.returned_J") : 0.0;
+  sources_.clear();
 }
 
 }  // namespace detfrac::fracture

@@ -56,6 +56,13 @@ struct CohesiveTie {
   std::int64_t link_begin = 0, link_end = 0;  // the disc's links in LinkBreaker::broken()
   bool open = false;                          // D reached 1, or dropped: the faces are free
   bool dropped = false;  // opened by being shut past q_max − q_u − q_c, not by softening
+  // The tie's own share of the booked work ∫ f_coh · du (history.csv cohesive_J): the trapezoid
+  // ½ (s_prev + s) |R| (q − q_prev) per call, s = (1 − D) φ, which is exactly what the leapfrog books, since
+  // f = s R and R · du = |R| dq. A physical tie's net work is never negative (it dissipates or stores).
+  double work_J = 0;
+  double q_prev_m = 0, scale_prev = 1;  // q and s at the last call (at insertion: q = 0 at full force)
+  bool prev_known = true;               // false after a restart until the first call
+  bool source_reported = false;         // its net work fell below −G_c A (see CohesiveZones::take_sources)
 };
 
 class CohesiveZones {
@@ -80,6 +87,16 @@ class CohesiveZones {
   // Energy dissipated by the softening so far: Σ |R| q_c (D − D²/2) (the elastic unloading branch stores
   // and returns energy; it is not counted here).
   double dissipated_J() const;
+  // The energy the ties gave back to the particles: the sum of the negative parts of their work per call.
+  // A tie starts at the full force R at q = 0 on an unloading branch of length q_u, so one whose faces close
+  // gives back up to ½ (1 − D) |R| q_u that no physical state stored (the material keeps its own stress
+  // through the rebuild): with q_u = q_stable > q_c that is more than the tie's whole G_c A.
+  double returned_J() const { return returned_J_; }
+  // ½ (1 − D) |R| q_u summed over the live ties: what they could still give back that way.
+  double branch_potential_J() const;
+  // Ties whose net work has fallen below −G_c A since the last call, each reported once: net energy
+  // sources, gave back more than they can ever dissipate (the caller warns, with where and when).
+  std::vector<std::size_t> take_sources();
   const std::vector<CohesiveTie>& ties() const { return ties_; }
 
   // q_stable of a tie (see above) for the particle masses and the step.
@@ -95,6 +112,10 @@ class CohesiveZones {
   std::vector<CohesiveTie> ties_;
   std::vector<std::size_t> active_;  // ties not yet open
   std::size_t opened_ = 0, dropped_ = 0;
+  // Adds the trapezoid work since the last call to the tie's and to returned_J_ (see CohesiveTie::work_J).
+  void book_work(CohesiveTie& t, double q, double scale);
+  double returned_J_ = 0;
+  std::vector<std::size_t> sources_;
 };
 
 }  // namespace detfrac::fracture

@@ -264,6 +264,25 @@ double theta_deg_0_360(const Eigen::Vector3d& x) {
   return th < 0 ? th + 360 : th;
 }
 
+// A tie that has given back more than its G_c A is an energy source the cohesive law should not be
+// (CohesiveZones::returned_J): say where and when, the first few times; summary.json counts them all.
+void warn_tie_sources(fracture::CohesiveZones& coh, double t_s, std::int64_t step, int& warned) {
+  static constexpr int kMaxWarnings = 10;
+  for (auto k : coh.take_sources()) {
+    if (++warned > kMaxWarnings) continue;
+    const auto& tie = coh.ties()[k];
+    const double gca = coh.energy_J_m2() * tie.area_m2;
+    spdlog::warn(
+        "cohesive tie {} (inserted at z = {:.1f} mm, θ = {:.0f}°) has given back {:.3g} J net by "
+        "t = {:.6g} s (step {}), more than the {:.3g} J it can dissipate: its unloading branch "
+        "(q_u = {:.3g} µm = {:.2g} q_c) holds energy no physical state stored (docs/theory.md §6b){}",
+        k, 1e3 * tie.x0_m[0].z(), theta_deg_0_360(tie.x0_m[0]), -tie.work_J, t_s, step, gca,
+        1e6 * tie.q_unload_m, tie.q_unload_m / tie.q_critical_m,
+        warned == kMaxWarnings ? "; further ones are counted in summary.json fracture.cohesive.source_ties"
+                               : "");
+  }
+}
+
 // One row per separated link: reference midpoint (z, θ in [0, 360), r) and the time its faces came apart.
 void write_crack_map(const fracture::LinkBreaker& br, const fs::path& path) {
   io::CsvTable t({"z_m", "theta_deg", "r_m", "time_s"});
@@ -429,6 +448,14 @@ void add_fracture_summary(const Case& c, const FractureModel& f, const solid::So
     cj["dropped_ties"] = f.cohesive->dropped();
     cj["dissipated_J"] = f.cohesive->dissipated_J();
     cj["work_J"] = sol.energies().cohesive_J;
+    cj["returned_J"] = f.cohesive->returned_J();
+    cj["branch_potential_J"] = f.cohesive->branch_potential_J();
+    std::size_t sources = 0;
+    double source_work = 0;
+    for (const auto& t : f.cohesive->ties())
+      if (t.source_reported) ++sources, source_work += t.work_J;
+    cj["source_ties"] = sources;
+    cj["source_ties_work_J"] = source_work;
   }
   auto& cl = fj["cracks"];
   cl = nlohmann::ordered_json::array();
@@ -876,6 +903,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
   const auto old_int = std::signal(SIGINT, on_stop_signal);
   const auto old_term = std::signal(SIGTERM, on_stop_signal);
   auto last_checkpoint = std::chrono::steady_clock::now();
+  int tie_warnings = 0;
   try {
     // By time, not by step count: fracture may shorten the step (LinkBreaker::gradient_growth).
     const double t_stop = c.time.end_s - 1e-3 * dt;
@@ -887,6 +915,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
       }
       sol.step(timers);
       record();
+      if (fracture.cohesive) warn_tie_sources(*fracture.cohesive, sol.time_s(), sol.steps(), tie_warnings);
       const bool due = sol.time_s() >= next_output - 1e-3 * sol.time_step_s();
       if (due || sol.time_s() >= t_stop) {
         snapshot();

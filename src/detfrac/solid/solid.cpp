@@ -1122,6 +1122,11 @@ void Solid::insert_ties(const std::vector<Eigen::Vector3d>& f_before, const std:
       tie.force_N[a] -= net * (mass_[static_cast<std::size_t>(tie.particle[a])] / m);
     tie.area_m2 = disc_area_m2(discs_[d].k, discs_[d].normal_ref);
     tie.q_stable_m = fracture::CohesiveZones::stable_unload_length(tie, mass_, dt_);
+    // The step's closing half-kick books ½ du·f_coh with the new tie's force over this step's displacement
+    // du = Δt v_n+½, made before it existed (the links' work, which the refreshed f_int no longer books):
+    // counted in the tie's share so that the shares add up to history.csv's cohesive_J exactly.
+    for (std::size_t a = 0; a < tie.particle.size(); ++a)
+      tie.work_J += 0.5 * dt_step_ * tie.force_N[a].dot(v_half_[static_cast<std::size_t>(tie.particle[a])]);
     tie.link_begin = discs_[d].link_begin;
     tie.link_end = discs_[d].link_end;
     const bool holds = !tie.particle.empty();
@@ -1387,6 +1392,7 @@ void Solid::step(PhaseTimers& timers) {
     energy_.scale_J = std::max(ke0, strain_energy_);
   }
   const double dt = dt_;
+  dt_step_ = dt;
   const double c = case_.time.damping_1_s;
   double dw_int = 0, dw_ext = 0, dw_damp = 0, dw_react = 0, dw_coh = 0;
   const bool ties = cohesive_ != nullptr;

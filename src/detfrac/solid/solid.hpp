@@ -379,6 +379,7 @@ class Solid {
   bool forces_current_ = false;
 
   double t_ = 0, dt_ = 0, dt_base_ = 0;
+  double dt_step_ = 0;          // the step now being taken (dt_ may shrink within it, at a rebuild)
   double omega2_max_1_s2_ = 0;  // intact tube's largest ω² of M⁻¹K (set_time_step)
   std::int64_t steps_ = 0;
   Energies energy_;
