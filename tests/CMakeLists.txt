@@ -59,6 +59,10 @@ add_test(NAME energy_budget_synthetic
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_energy_budget.py)
 set_tests_properties(energy_budget_synthetic PROPERTIES LABELS unit)
 
+add_test(NAME mean_stress_synthetic
+  COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_mean_stress.py)
+set_tests_properties(mean_stress_synthetic PROPERTIES LABELS unit)
+
 add_test(NAME ligament_history_synthetic
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ligament_history.py)
 set_tests_properties(ligament_history_synthetic PROPERTIES LABELS unit)
