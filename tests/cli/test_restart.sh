@@ -11,6 +11,7 @@
 #    holds every row of it (and one more, the first leg's last frame);
 #  * the same with time.through_wall_inertia = 9 at 8 MPa, split between two column releases (the coupled
 #    columns, and the column sums of the column-translation bound, are rebuilt from the broken links);
+#  * the energy the cohesive ties gave back (summary.json), booked per tie across the restart;
 #  * SIGTERM during a run: exit 1, summary.json says "stopped", the checkpoint is written, and --restart
 #    finishes the run with the same history as the run in one go;
 #  * --restart with a changed deck key, or a finished run without a later time.end: exit 2 naming the cause,
@@ -46,6 +47,11 @@ check 'cmp -s whole/crack_map.csv split/crack_map.csv' "crack_map.csv of the con
 check '[ -s whole/ligament_history.csv ] && ! grep -vxFf split/ligament_history.csv whole/ligament_history.csv && [ $(wc -l < split/ligament_history.csv) -eq $(( $(wc -l < whole/ligament_history.csv) + 1 )) ]' \
   "ligament_history.csv of the continued run: every row of the run in one go, and the split's own frame"
 check 'grep -q "\"restarted\": true" split/summary.json' "summary.json records the restart"
+# Each cohesive tie books its own work, from the q and s of its last call, which the restart rebuilds from the
+# restored positions (CohesiveZones::resume_at): the energy the ties gave back comes out the same.
+rj() { grep -o '"returned_J": [0-9.e+-]*' "$1/summary.json" | grep -o '[0-9.e+-]*$'; }
+check '[ -n "$(rj whole)" ] && [ "$(rj whole)" = "$(rj split)" ]' \
+  "the ties' given-back energy of the continued run equals the run in one go ($(rj whole) J)"
 
 # The same with the through-wall mass scaling (time.through_wall_inertia): which columns are still coupled, and
 # the column sums the column-translation bound reads, are rebuilt on restart from the broken links, so the

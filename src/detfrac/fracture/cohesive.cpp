@@ -28,10 +28,7 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
   std::size_t keep = 0;
   for (std::size_t a = 0; a < active_.size(); ++a) {
     CohesiveTie& t = ties_[active_[a]];
-    double q = 0;
-    for (std::size_t k = 0; k < t.particle.size(); ++k)
-      q += t.force_N[k].dot(x[static_cast<std::size_t>(t.particle[k])] - t.x0_m[k]);
-    q /= t.norm_N;
+    const double q = opening_m(t, x);
     t.q_max_m = std::max(t.q_max_m, q);
     const double D = t.q_max_m / t.q_critical_m;
     const double qu = t.q_unload_m;
@@ -56,6 +53,23 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     active_[keep++] = active_[a];
   }
   active_.resize(keep);
+}
+
+double CohesiveZones::opening_m(const CohesiveTie& t, const std::vector<Eigen::Vector3d>& x) {
+  double q = 0;
+  for (std::size_t k = 0; k < t.particle.size(); ++k)
+    q += t.force_N[k].dot(x[static_cast<std::size_t>(t.particle[k])] - t.x0_m[k]);
+  return q / t.norm_N;
+}
+
+void CohesiveZones::resume_at(const std::vector<Eigen::Vector3d>& x) {
+  for (auto k : active_) {
+    auto& t = ties_[k];
+    const double q = opening_m(t, x), qu = t.q_unload_m;
+    t.q_prev_m = q;
+    t.scale_prev = (1 - t.q_max_m / t.q_critical_m) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+    t.prev_known = true;
+  }
 }
 
 void CohesiveZones::book_work(CohesiveTie& t, double q, double scale) {
@@ -181,9 +195,8 @@ void CohesiveZones::restore_state(const StateArchive& a, const std::vector<doubl
     ties_.push_back(std::move(t));
   }
   opened_ = static_cast<std::size_t>(a.get_int("cohesive.opened"));
-  // The tie's q and s at its last call are those at the restored positions, which the first call after the
-  // restart sees unchanged; so it books nothing and sets them. Checkpoints before session 34 lack the work
-  // per tie: it counts from the restart on.
+  // The tie's q and s at its last call are those of the restored positions: resume_at sets them. Checkpoints
+  // before session 34 lack the work per tie: it counts from the restart on.
   const bool has_work = a.has("cohesive.tie_work_J");
   const auto* work = has_work ? &a.get<double>("cohesive.tie_work_J", 1, T) : nullptr;
   const auto* reported = has_work ? &a.get<std::int64_t>("cohesive.tie_source_reported", 1, T) : nullptr;

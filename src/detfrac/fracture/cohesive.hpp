@@ -61,7 +61,7 @@ struct CohesiveTie {
   // f = s R and R · du = |R| dq. A physical tie's net work is never negative (it dissipates or stores).
   double work_J = 0;
   double q_prev_m = 0, scale_prev = 1;  // q and s at the last call (at insertion: q = 0 at full force)
-  bool prev_known = true;               // false after a restart until the first call
+  bool prev_known = true;               // false after restore_state until resume_at
   bool source_reported = false;         // its net work fell below −G_c A (see CohesiveZones::take_sources)
 };
 
@@ -106,6 +106,9 @@ class CohesiveZones {
   // scalars) gets it from the masses and the step of the restored solid.
   void save_state(StateArchive& a) const;
   void restore_state(const StateArchive& a, const std::vector<double>& mass_kg, double dt_s);
+  // After restore_state, with the restored positions: the q and s of each live tie's last call, so that the
+  // run continued books each tie's work as the run made in one go does.
+  void resume_at(const std::vector<Eigen::Vector3d>& x);
 
  private:
   double energy_J_m2_;
@@ -114,6 +117,8 @@ class CohesiveZones {
   std::size_t opened_ = 0, dropped_ = 0;
   // Adds the trapezoid work since the last call to the tie's and to returned_J_ (see CohesiveTie::work_J).
   void book_work(CohesiveTie& t, double q, double scale);
+  // q = Σ R_k · (x_k − x_0,k) / |R|.
+  static double opening_m(const CohesiveTie& t, const std::vector<Eigen::Vector3d>& x);
   double returned_J_ = 0;
   std::vector<std::size_t> sources_;
 };

@@ -1345,7 +1345,10 @@ void Solid::restore_state(const StateArchive& a) {
       vp_state_[i].T_K = scalars[i][2];
     }
   }
-  if (cohesive_) cohesive_->restore_state(a, mass_, dt_);
+  if (cohesive_) {
+    cohesive_->restore_state(a, mass_, dt_);
+    cohesive_->resume_at(x_);
+  }
   if (breaker_) {
     // The fracture model restored the shape table: the float copies follow it, and the mass-scaling row
     // sums are those of the restored rows.
