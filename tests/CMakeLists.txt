@@ -63,6 +63,10 @@ add_test(NAME mean_stress_synthetic
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_mean_stress.py)
 set_tests_properties(mean_stress_synthetic PROPERTIES LABELS unit)
 
+add_test(NAME wall_mode_synthetic
+  COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_wall_mode.py)
+set_tests_properties(wall_mode_synthetic PROPERTIES LABELS unit)
+
 add_test(NAME ligament_history_synthetic
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ligament_history.py)
 set_tests_properties(ligament_history_synthetic PROPERTIES LABELS unit)

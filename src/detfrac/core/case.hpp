@@ -75,6 +75,7 @@ struct Case {
     Basis basis;
     double support_inplane, support_thickness;  // multiples of the in-plane and layer spacings
     double stabilisation;                       // coefficient G of the MLS-residual penalty, c = G E / ds^2
+    bool through_wall_filter;  // remove the through-wall mean-stress mode of 3-layer columns (theory.md §3)
   } meshfree{};
 
   struct {

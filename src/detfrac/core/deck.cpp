@@ -211,6 +211,19 @@ std::vector<KeySpec> build_schema() {
                    "sum_J V_J |u_J - u^h(X_J)|^2 "
                    "(docs/theory.md); 0 switches it off.",
                    [](Case& c, double v) { c.meshfree.stabilisation = v; }));
+  s.push_back(boolean(
+      "meshfree.through_wall_filter", "false",
+      "After each viscoplastic update, remove from the mean stress of every intact wall column of three "
+      "layers the part that is neither constant nor linear through the wall: the three members' Kirchhoff "
+      "mean stress is replaced by its volume-weighted linear fit in the current through-wall coordinate. "
+      "That part does no work against any motion the MLS functions reproduce, so no smooth deformation "
+      "makes it or relaxes it, and plastic flow (volume-preserving) cannot either; left alone it grows "
+      "beside the cracks to +/-0.6 GPa (docs/theory.md section 3, \"The through-wall mean-stress mode\"). "
+      "The column's volume average (the `through_thickness` criterion's stress), its membrane and bending "
+      "parts, and the deviators are unchanged. A column is left alone once a link between two of its "
+      "members is broken or a member is eroded or cut loose. Needs material.model = "
+      "\"thermo_viscoplastic\" and particles.layers = 3. Counted as `solid.through_wall_filter`.",
+      [](Case& c, bool v) { c.meshfree.through_wall_filter = v; }));
   // [material]
   s.push_back(enumeration(
       "material.model", {"elastic", "thermo_viscoplastic"}, "elastic",
@@ -968,6 +981,15 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
     v.error(
         at("time.through_wall_inertia"), "time.through_wall_inertia",
         "with time.damping > 0: the damping is booked against the lumped masses; allowed with damping: 1");
+  if (c.meshfree.through_wall_filter && c.material.model != MaterialModel::thermo_viscoplastic)
+    v.error(at("meshfree.through_wall_filter"), "meshfree.through_wall_filter",
+            "true needs material.model = \"thermo_viscoplastic\" (it edits the viscoplastic law's stored "
+            "stress; the elastic law's stress is a function of F); allowed with \"elastic\": false");
+  if (c.meshfree.through_wall_filter && c.particles.layers != 3)
+    v.error(at("meshfree.through_wall_filter"), "meshfree.through_wall_filter",
+            fmt::format("true needs particles.layers = 3 (the mode it removes is that of three layers), not "
+                        "{}; allowed with other layer counts: false",
+                        c.particles.layers));
   if (c.load.venting == Venting::coupled && c.load.source != LoadSource::gas)
     v.error(at("load.venting"), "load.venting",
             "\"coupled\" vents the live gas run, so it needs load.source = \"gas\"; allowed with other "

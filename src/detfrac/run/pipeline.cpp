@@ -1007,6 +1007,9 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     if (c.material.mean_stress_limit_Pa > 0 && c.material.model == MaterialModel::thermo_viscoplastic)
       sj["mean_stress_limited"] = {{"last_step", sol.mean_stress_limited()},
                                    {"most_in_a_step", sol.mean_stress_limited_max()}};
+    if (c.meshfree.through_wall_filter)
+      sj["through_wall_filter"] = {{"columns_last_step", sol.through_wall_filtered()},
+                                   {"largest_removed_Pa", sol.through_wall_removed_max_Pa()}};
     sj["linear_fallbacks"] = s.shapes.linear_fallbacks;
     sj["energy_error_max"] = energy_error_max;
     // The forces' work less the material's (docs/theory.md §6b, fracture.corrected_forces).

@@ -90,6 +90,11 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
     F_committed_.assign(n, Eigen::Matrix3d::Identity());
     energy_.hyperelastic = false;
   }
+  wall_filter_ = vp_.has_value() && c.meshfree.through_wall_filter;
+  if (wall_filter_) {
+    column_split_.assign(column_offset_.size() - 1, 0);
+    dF_trace_.assign(n, 0.0);
+  }
 
   fixed_.assign(n, 0);
   const bool pull = c.boundary.downstream_velocity_m_s != 0.0;
@@ -358,6 +363,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
                material::Viscoplastic::Status::ok;
           if (ok) F_committed_[i] = F;
           limited = ok && info.mean_stress_limited;
+          if (wall_filter_ && ok) dF_trace_[i] = 3.0 - F.inverse().cwiseProduct(F_old.transpose()).sum();
         } else {
           ok = F.determinant() > 0;
           if (ok) P = vp_state_[i].tau * F.inverse().transpose();
@@ -404,20 +410,16 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
         if (screen_Pa_ >= 0 && screen_[i] != 2) {
           // Gershgorin on the Kirchhoff stress τ = P Fᵀ = J σ (symmetric: six dot products): τ1 ≤
           // max_r (τ_rr + Σ_c≠r |τ_rc|), compared with J σ_threshold; ~35 flops instead of an eigen-solve.
-          if (breaker_->cracked(i)) {
-            screen_[i] = 0;
-          } else {
-            const double t00 = P.row(0).dot(F.row(0)), t11 = P.row(1).dot(F.row(1)),
-                         t22 = P.row(2).dot(F.row(2));
-            const double t01 = std::abs(P.row(0).dot(F.row(1))), t02 = std::abs(P.row(0).dot(F.row(2))),
-                         t12 = std::abs(P.row(1).dot(F.row(2)));
-            const double bound = std::max({t00 + t01 + t02, t11 + t01 + t12, t22 + t02 + t12});
-            screen_[i] = bound >= screen_Pa_ * F.determinant();
-          }
+          screen_[i] = breaker_->cracked(i) ? 0 : screen_of(P, F);
         }
         energy += volume_[i] * (psi + 0.5 * stab_c_ * r.squaredNorm());
       }
     }
+  }
+  if (wall_filter_ && mode == Mode::advance && bad < 0) {
+    std::optional<PhaseTimers::Scope> s;
+    if (timers) s.emplace(*timers, "kinematics+material");
+    stress_work += filter_through_wall_mode();
   }
   strain_energy_ = energy;
   stress_work_step_J_ = stress_work;
@@ -523,6 +525,96 @@ double Solid::flap_release_factor(const Eigen::Vector3d& x_m, std::size_t i) con
 double Solid::vent_factor(std::size_t inner_k, double t_s) const {
   if (vent_time_s_.empty() || !(t_s > vent_time_s_[inner_k])) return 1.0;
   return std::exp(-(t_s - vent_time_s_[inner_k]) / case_.load.venting_time_s);
+}
+
+std::uint8_t Solid::screen_of(const Eigen::Matrix3d& P, const Eigen::Matrix3d& F) const {
+  // Gershgorin on the Kirchhoff stress τ = P Fᵀ = J σ (symmetric: six dot products): τ1 ≤ max_r (τ_rr +
+  // Σ_c≠r |τ_rc|), compared with J σ_threshold; ~35 flops instead of an eigen-solve.
+  const double t00 = P.row(0).dot(F.row(0)), t11 = P.row(1).dot(F.row(1)), t22 = P.row(2).dot(F.row(2));
+  const double t01 = std::abs(P.row(0).dot(F.row(1))), t02 = std::abs(P.row(0).dot(F.row(2))),
+               t12 = std::abs(P.row(1).dot(F.row(2)));
+  const double bound = std::max({t00 + t01 + t02, t11 + t01 + t12, t22 + t02 + t12});
+  return bound >= screen_Pa_ * F.determinant() ? 1 : 0;
+}
+
+double Solid::filter_through_wall_mode() {
+  // Three layers carry three mean stresses per column; compatible motions give them only a constant and a
+  // linear part through the wall (their divergence is linear there for every field the MLS functions
+  // reproduce), so the rest, d with Σ V d = 0 and Σ V d ρ = 0 on the column, does no work against any such
+  // motion: no smooth deformation builds it or relaxes it, and the volume-preserving flow cannot. Beside the
+  // cracks it grows from the rebuilt rows (docs/theory.md §3) until its hydrostatic tension alone passes
+  // the flow stress. The V-weighted linear fit in the current through-wall coordinate ρ keeps the column's
+  // Σ V τ_m (the through_thickness criterion's average) and the linear part, and takes d off.
+  if (breaker_) {
+    const auto& broken = breaker_->broken();
+    for (const auto end = static_cast<std::int64_t>(broken.size()); links_seen_by_filter_ < end;
+         ++links_seen_by_filter_) {
+      const auto& l = broken[static_cast<std::size_t>(links_seen_by_filter_)];
+      const auto ka = column_of_[static_cast<std::size_t>(l.a)],
+                 kb = column_of_[static_cast<std::size_t>(l.b)];
+      if (ka == kb) column_split_[static_cast<std::size_t>(ka)] = 1;
+    }
+  }
+  const std::size_t n_cols = column_offset_.size() - 1;
+  std::int64_t filtered = 0;
+  double removed_max_Pa = 0, work = 0;
+#pragma omp parallel for schedule(static) reduction(+ : filtered, work) reduction(max : removed_max_Pa)
+  for (std::size_t k = 0; k < n_cols; ++k) {
+    const auto b = static_cast<std::size_t>(column_offset_[k]),
+               e = static_cast<std::size_t>(column_offset_[k + 1]);
+    if (e - b != 3 || column_split_[k]) continue;
+    std::size_t m[3];
+    bool intact = true;
+    for (std::size_t q = 0; q < 3; ++q) {
+      m[q] = static_cast<std::size_t>(column_member_[b + q]);
+      intact = intact && !eroded(m[q]) && !detached(m[q]) && (screen_.empty() || screen_[m[q]] != 2);
+    }
+    if (!intact) continue;
+    // ρ along the chord from the innermost to the outermost member (by reference radius).
+    std::size_t in = m[0], out = m[0];
+    for (auto i : m) {
+      if (std::hypot(X_[i].x(), X_[i].y()) < std::hypot(X_[in].x(), X_[in].y())) in = i;
+      if (std::hypot(X_[i].x(), X_[i].y()) > std::hypot(X_[out].x(), X_[out].y())) out = i;
+    }
+    const Eigen::Vector3d chord = x_[out] - x_[in];
+    if (!(chord.norm() > 0)) continue;
+    const Eigen::Vector3d ehat = chord.normalized();
+    double w = 0, wr = 0, wt = 0, rho[3], tm[3];
+    for (std::size_t q = 0; q < 3; ++q) {
+      rho[q] = (x_[m[q]] - x_[in]).dot(ehat);
+      tm[q] = vp_state_[m[q]].tau.trace() / 3.0;
+      w += volume_[m[q]];
+      wr += volume_[m[q]] * rho[q];
+      wt += volume_[m[q]] * tm[q];
+    }
+    const double rho_bar = wr / w, t_bar = wt / w;
+    double srr = 0, srt = 0;
+    for (std::size_t q = 0; q < 3; ++q) {
+      srr += volume_[m[q]] * (rho[q] - rho_bar) * (rho[q] - rho_bar);
+      srt += volume_[m[q]] * (rho[q] - rho_bar) * (tm[q] - t_bar);
+    }
+    if (!(srr > 0)) continue;
+    const double slope = srt / srr;
+    ++filtered;
+    for (std::size_t q = 0; q < 3; ++q) {
+      const std::size_t i = m[q];
+      const double d = tm[q] - (t_bar + slope * (rho[q] - rho_bar));
+      vp_state_[i].tau.diagonal().array() -= d;
+      const Eigen::Matrix3d& F = F_[i];
+      const Eigen::Matrix3d dP = -d * F.inverse().transpose();
+      // The trapezoid of compute_forces booked ½ (P_old + P) : dF with the unfiltered P.
+      work += volume_[i] * 0.5 * (-d) * dF_trace_[i];
+      P_[i] += dP;
+      const bool corrected = !corrected_.empty() && corrected_[i];
+      M_[i].rightCols<3>() =
+          conjugate_corrected_ && corrected ? Eigen::Matrix3d(P_[i] * Fc_[i].transpose()) : P_[i];
+      if (screen_Pa_ >= 0 && !breaker_->cracked(i)) screen_[i] = screen_of(P_[i], F);
+      removed_max_Pa = std::max(removed_max_Pa, std::abs(d) / F.determinant());
+    }
+  }
+  wall_filtered_ = filtered;
+  wall_removed_max_Pa_ = std::max(wall_removed_max_Pa_, removed_max_Pa);
+  return work;
 }
 
 void Solid::vent_from(std::int64_t begin, std::int64_t end) {
@@ -1368,6 +1460,10 @@ void Solid::restore_state(const StateArchive& a) {
       for (std::size_t i = 0; i < n; ++i) detached_[i] = breaker_->damage(i) >= 1.0 ? 1 : 0;
     // Which columns are still coupled is a function of the broken links: released again from all of them,
     // and the column sums follow the flags.
+    if (wall_filter_) {
+      links_seen_by_filter_ = 0;  // the next filter rebuilds the split flags from all broken links
+      std::fill(column_split_.begin(), column_split_.end(), 0);
+    }
     if (wall_lambda_ > 0) {
       links_seen_by_columns_ = 0;
       release_cut_columns(1.0, false);

@@ -119,6 +119,11 @@ class Solid {
   // any one step since the run (or its last restart) began.
   std::int64_t mean_stress_limited() const { return mean_stress_limited_; }
   std::int64_t mean_stress_limited_max() const { return mean_stress_limited_max_; }
+  // meshfree.through_wall_filter: wall columns filtered in the last step, and the largest through-wall mode
+  // (the Cauchy mean stress taken off one member) removed in any one step since the run (or its last
+  // restart) began, Pa.
+  std::int64_t through_wall_filtered() const { return wall_filtered_; }
+  double through_wall_removed_max_Pa() const { return wall_removed_max_Pa_; }
   bool eroded(std::size_t i) const { return !eroded_.empty() && eroded_[i] != 0; }
   bool detached(std::size_t i) const { return !detached_.empty() && detached_[i] != 0; }
   double mass_ratio(std::size_t i) const { return mass0_.empty() ? 1.0 : mass_[i] / mass0_[i]; }  // m / m0
@@ -296,6 +301,21 @@ class Solid {
   void vent_from(std::int64_t begin, std::int64_t end);  // broken() links [begin, end), separated ones
   std::int64_t eroded_count_ = 0;
   std::int64_t mean_stress_limited_ = 0, mean_stress_limited_max_ = 0;
+  // meshfree.through_wall_filter (docs/theory.md §3, "The through-wall mean-stress mode"). A column is split
+  // once a broken link joins two of its members; the flags are rebuilt from the broken-link list (not
+  // checkpointed: a restart rescans it from the start). dF_trace_ holds tr(F⁻¹ (F − F_old)) of the step, for
+  // the stress work of the filter's change of P.
+  bool wall_filter_ = false;
+  std::vector<std::uint8_t> column_split_;
+  std::int64_t links_seen_by_filter_ = 0;
+  std::vector<double> dF_trace_;
+  std::int64_t wall_filtered_ = 0;
+  double wall_removed_max_Pa_ = 0;
+  // Takes the through-wall mode off the Kirchhoff mean stress of every intact 3-member column, after the
+  // material update; returns the change of the step's stress work Σ V ½ ΔP : dF.
+  double filter_through_wall_mode();
+  // 1 if the Gershgorin bound on τ = P Fᵀ reaches J σ_screen (the local screen of the criterion).
+  std::uint8_t screen_of(const Eigen::Matrix3d& P, const Eigen::Matrix3d& F) const;
   double eroded_J_ = 0;  // stored energy of the particles eroded in the last compute_forces (hyperelastic)
   // Columns through the wall (fracture.stress = through_thickness): the particles of one lattice site
   // (θ, z), all layers, as CSR; column_of_[i] is i's column.

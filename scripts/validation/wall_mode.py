@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""wall_mode.py — is the spurious mean stress of a Chao run the through-wall mode of three-layer columns?
+(docs/theory.md §3, "The through-wall mean-stress mode"; docs/validation.md, session 36.)
+
+    /usr/bin/python3 scripts/validation/wall_mode.py OUT_DIR [OUT_DIR ...] [--limit GPa (0.5)] [--markdown]
+
+Reads OUT_DIR/checkpoint.h5 (the code's own F, Kirchhoff τ, temperature, eroded and screened flags) and the
+snapshot of OUT_DIR/particles.pvd at the checkpoint's time (its points less its displacement give the reference
+positions, hence the layers and the columns). For the live particles with |σ_m| above the limit it prints:
+  * how many there are, and the share whose τ_m equals K ln J − 3Kα ΔT of the code's F to 1e-3 of the strain
+    (the hypoelastic law's exact trace: then the stress is the code's kinematics', not an integration error);
+  * over the complete columns (three members, all live) whose middle member is one of them: the median
+    wall-normal Cauchy stress σ_nn by layer (n = F⁻ᵀN / |F⁻ᵀN|, N the reference radial direction), the median
+    ratio of the middle's σ_nn to the faces' mean (the mode (1, −2, 1) gives −2), and the median column mean
+    of σ_nn and of ln J (the mode's is zero).
+K = E/(3(1 − 2ν)), α and the reference temperature come from the run's resolved deck in the checkpoint.
+"""
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "plots"))
+import detfrac_vtu  # noqa: E402
+
+
+def deck_number(toml, key):
+    """The leading number of key = "..." (or key = number) in the resolved deck's text."""
+    m = re.search(r"^\s*" + re.escape(key) + r"\s*=\s*\"?\s*([-+0-9.eE]+)", toml, re.M)
+    if not m:
+        sys.exit(f"wall_mode.py: the checkpoint's resolved deck has no {key}")
+    return float(m.group(1))
+
+
+def column_patterns(X, layer, live, bad, F, sigma, lnJ):
+    """Per complete column (3 live members) whose middle member is bad: (σ_nn inner, middle, outer), and the
+    members' ln J in the same order. X reference positions (n x 3), layer (n,) 0 inner .. 2 outer, F (n x 3 x 3),
+    sigma Cauchy (n x 3 x 3)."""
+    r = np.hypot(X[:, 0], X[:, 1])
+    key = {}
+    theta = np.round(np.arctan2(X[:, 1], X[:, 0]) * 1e6).astype(np.int64)
+    zq = np.round(X[:, 2] * 1e7).astype(np.int64)
+    for i in range(len(X)):
+        key.setdefault((theta[i], zq[i]), []).append(i)
+    snn, lj = [], []
+    for members in key.values():
+        if len(members) != 3:
+            continue
+        members = sorted(members, key=lambda j: layer[j])
+        if [layer[j] for j in members] != [0, 1, 2] or not all(live[j] for j in members) or not bad[members[1]]:
+            continue
+        row = []
+        for j in members:
+            N = np.array([X[j, 0], X[j, 1], 0.0]) / r[j]
+            n = np.linalg.solve(F[j].T, N)
+            n /= np.linalg.norm(n)
+            row.append(n @ sigma[j] @ n)
+        snn.append(row)
+        lj.append([lnJ[j] for j in members])
+    return np.array(snn).reshape(-1, 3), np.array(lj).reshape(-1, 3)
+
+
+def main(argv):
+    limit_GPa, md, runs = 0.5, False, []
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if a == "--limit":
+            limit_GPa = float(argv[i + 1])
+            i += 1
+        elif a == "--markdown":
+            md = True
+        elif a.startswith("-"):
+            sys.exit(f"wall_mode.py: unknown option {a} (allowed: --limit, --markdown)")
+        else:
+            runs.append(Path(a))
+        i += 1
+    if not runs:
+        sys.exit(__doc__)
+    import h5py
+    head = ["run", "t (ms)", f"live, |σ_m| > {limit_GPa:g} GPa", "τ_m = K ln J − 3Kα ΔT", "columns",
+            "σ_nn in / mid / out (GPa)", "mid / faces", "column σ_nn (GPa)", "column ln J"]
+    print("| " + " | ".join(head) + " |" if md else "  ".join(head))
+    if md:
+        print("|" + "---|" * len(head))
+    for out in runs:
+        ck_path, pvd = out / "checkpoint.h5", out / "particles.pvd"
+        for p in (ck_path, pvd):
+            if not p.exists():
+                sys.exit(f"wall_mode.py: {p} not found (a run's output folder with a checkpoint is needed)")
+        ck = h5py.File(ck_path, "r")
+        t_ck = float(ck["solid.times"][0, 0])
+        t, path = min(detfrac_vtu.read_pvd(pvd), key=lambda s: abs(s[0] - t_ck))
+        if abs(t - t_ck) > 1e-7:
+            sys.exit(f"wall_mode.py: no snapshot at the checkpoint's time {t_ck:.6g} s in {pvd} (nearest {t:.6g} s)")
+        snap = detfrac_vtu.read_vtu(path)
+        if "displacement" not in snap["fields"]:
+            sys.exit(f"wall_mode.py: {path} has no displacement field (output.fields)")
+        X = snap["points"] - snap["fields"]["displacement"]
+        toml = bytes(ck["run.resolved_toml"][:, 0]).decode()
+        E, nu = deck_number(toml, "youngs_modulus") * 1e9, deck_number(toml, "poisson_ratio")
+        alpha, T0 = deck_number(toml, "thermal_expansion"), deck_number(toml, "reference_temperature")
+        K = E / (3 * (1 - 2 * nu))
+        F = ck["solid.F"][:].reshape(-1, 3, 3)
+        tau = ck["solid.vp_tau"][:].reshape(-1, 3, 3)
+        T = ck["solid.vp_eqps_rate_T"][:][:, 2]
+        live = ck["solid.eroded"][:, 0] == 0
+        live &= ck["solid.screen"][:, 0] != 2
+        J = np.linalg.det(F)
+        lnJ = np.log(np.where(J > 0, J, np.nan))
+        sigma = tau / J[:, None, None]
+        sm = np.trace(sigma, axis1=1, axis2=2) / 3
+        bad = live & (np.abs(sm) > 1e9 * limit_GPa)
+        taum = np.trace(tau, axis1=1, axis2=2) / 3
+        exact = np.abs(taum / K - (lnJ - 3 * alpha * (T - T0))) < 1e-3
+        r = np.hypot(X[:, 0], X[:, 1])
+        layer = np.round((r - r.min()) / (r.max() - r.min()) * 2).astype(int)
+        snn, lj = column_patterns(X, layer, live, bad, F, sigma, lnJ)
+        if len(snn):
+            med = np.median(snn, axis=0) / 1e9
+            ratio = np.median(snn[:, 1] / (0.5 * (snn[:, 0] + snn[:, 2])))
+            cells = [out.name, f"{1e3 * t_ck:.3f}", f"{int(live.sum())}, {int(bad.sum())}",
+                     f"{100 * exact[bad].mean():.0f} %", str(len(snn)),
+                     f"{med[0]:+.2f} / {med[1]:+.2f} / {med[2]:+.2f}", f"{ratio:.2f}",
+                     f"{np.median(snn.mean(axis=1)) / 1e9:+.3f}", f"{np.median(lj.mean(axis=1)):+.4f}"]
+        else:
+            cells = [out.name, f"{1e3 * t_ck:.3f}", f"{int(live.sum())}, {int(bad.sum())}",
+                     f"{100 * exact[bad].mean():.0f} %" if bad.any() else "-", "0", "-", "-", "-", "-"]
+        print("| " + " | ".join(cells) + " |" if md else "  ".join(cells))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
