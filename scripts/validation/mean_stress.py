@@ -13,7 +13,7 @@ keeps the volume, so a particle beyond that carries the hydrostatic stress K (de
 material did not make (K = 68 GPa: 1 GPa is 1.5 % of volume).
 
 For each snapshot of OUT_DIR/particles.pvd nearest each time (default 0.3, 0.44, 0.6, 1, 2, 3 ms) it prints the
-particles not eroded, how many have σ_m above each limit (default 0.5 and 1 GPa) and below minus it, and the
+particles not eroded and not free (damage < 1), how many have σ_m above each limit (default 0.5 and 1 GPa) and below minus it, and the
 largest and smallest σ_m, from the `stress` field (Cauchy xx yy zz xy yz xz; σ_m is a third of its trace).
 """
 import sys
@@ -25,11 +25,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "plots"))
 import detfrac_vtu  # noqa: E402
 
 
-def counts(stress, eroded, limits_Pa):
+def counts(stress, eroded, limits_Pa, damage=None):
     """(live particles, [(n above +L, n below −L) per limit L], largest σ_m, smallest σ_m) of one snapshot's
-    stress (n x 6, Pa) and eroded (n x 1 or None) fields."""
+    stress (n x 6, Pa), eroded and damage (n x 1 or None) fields. A particle with damage 1 has lost every link:
+    a free fragment, whose stress is what it carried when it came free and acts on nothing, so it is not
+    live either."""
     sm = np.asarray(stress)[:, :3].mean(axis=1)
     live = np.ones(len(sm), bool) if eroded is None else np.asarray(eroded)[:, 0] < 0.5
+    if damage is not None:
+        live &= np.asarray(damage)[:, 0] < 1.0
     sm = sm[live]
     return int(live.sum()), [(int((sm > L).sum()), int((sm < -L).sum())) for L in limits_Pa], sm.max(), sm.min()
 
@@ -73,7 +77,8 @@ def main(argv):
             f = snap["fields"]
             if "stress" not in f:
                 sys.exit(f"mean_stress.py: {path} has no stress field (output.fields)")
-            live, c, smax, smin = counts(f["stress"], f.get("eroded"), [1e9 * L for L in limits_GPa])
+            live, c, smax, smin = counts(f["stress"], f.get("eroded"), [1e9 * L for L in limits_GPa],
+                                              f.get("damage"))
             cells = [out.name, f"{1e3 * t:.2f}", str(live)] + [f"{a} / {b}" for a, b in c] + \
                 [f"{smax / 1e9:.2f} / {smin / 1e9:.2f}"]
             print("| " + " | ".join(cells) + " |" if md else "  ".join(cells))

@@ -6,7 +6,8 @@
 
 Reads OUT_DIR/checkpoint.h5 (the code's own F, Kirchhoff τ, temperature, eroded and screened flags) and the
 snapshot of OUT_DIR/particles.pvd at the checkpoint's time (its points less its displacement give the reference
-positions, hence the layers and the columns). For the live particles with |σ_m| above the limit it prints:
+positions, hence the layers and the columns, and the damage: a particle with every link broken is a free
+fragment whose stale stress acts on nothing, and is not counted live). For the live particles with |σ_m| above the limit it prints:
   * how many there are, and the share whose τ_m equals K ln J − 3Kα ΔT of the code's F to 1e-3 of the strain
     (the hypoelastic law's exact trace: then the stress is the code's kinematics', not an integration error);
   * over the complete columns (three members, all live) whose middle member is one of them: the median
@@ -107,6 +108,8 @@ def main(argv):
         T = ck["solid.vp_eqps_rate_T"][:][:, 2]
         live = ck["solid.eroded"][:, 0] == 0
         live &= ck["solid.screen"][:, 0] != 2
+        if "damage" in snap["fields"]:  # a free fragment (every link broken) keeps a stale stress on nothing
+            live &= snap["fields"]["damage"][:, 0] < 1.0
         J = np.linalg.det(F)
         lnJ = np.log(np.where(J > 0, J, np.nan))
         sigma = tau / J[:, None, None]
