@@ -13,8 +13,11 @@ fragment whose stale stress acts on nothing, and is not counted live). For the l
   * over the complete columns (three members, all live) whose middle member is one of them: the median
     wall-normal Cauchy stress σ_nn by layer (n = F⁻ᵀN / |F⁻ᵀN|, N the reference radial direction), the median
     ratio of the middle's σ_nn to the faces' mean (the mode (1, −2, 1) gives −2), and the median column mean
-    of σ_nn and of ln J (the mode's is zero).
-K = E/(3(1 − 2ν)), α and the reference temperature come from the run's resolved deck in the checkpoint.
+    of σ_nn and of ln J, weighted by the layers' volumes (∝ r; the mode's weighted mean is zero).
+K = E/(3(1 − 2ν)), α and the reference temperature come from the run's resolved deck in the checkpoint. The
+check of τ_m uses K at the reference temperature: with material.temperature_dependence = "seed" the share is lower
+for hot particles, and with the filter or the mean-stress limit on it is not expected to hold (both change τ_m
+and not F).
 """
 import re
 import sys
@@ -34,17 +37,35 @@ def deck_number(toml, key):
     return float(m.group(1))
 
 
+def clusters(values, tol):
+    """Labels 0, 1, ... of the values grouped where sorted neighbours lie within tol (robust to the snapshot's
+    float32 rounding, which bins of a fixed width are not: a value may fall either side of a bin edge)."""
+    order = np.argsort(values)
+    labels = np.empty(len(values), np.int64)
+    labels[order] = np.concatenate([[0], np.cumsum(np.diff(values[order]) > tol)])
+    return labels
+
+
+def column_keys(X):
+    """A label per particle for its lattice column (θ, z): θ and z grouped by clusters(), the two ends of the
+    θ range joined across ±π."""
+    theta = np.arctan2(X[:, 1], X[:, 0])
+    lt = clusters(theta, 1e-4)
+    if theta.min() + 2 * np.pi - theta.max() < 1e-4:
+        lt[lt == lt.max()] = 0
+    lz = clusters(X[:, 2], 1e-5)
+    return lt * (lz.max() + 1) + lz
+
+
 def column_patterns(X, layer, live, bad, F, sigma, lnJ):
-    """Per complete column (3 live members) whose middle member is bad: (σ_nn inner, middle, outer), and the
-    members' ln J in the same order. X reference positions (n x 3), layer (n,) 0 inner .. 2 outer, F (n x 3 x 3),
-    sigma Cauchy (n x 3 x 3)."""
+    """Per complete column (3 live members) whose middle member is bad: (σ_nn inner, middle, outer), the
+    members' ln J in the same order, and the members' weights r (a cell-centred layer's volume is ∝ r).
+    X reference positions (n x 3), layer (n,) 0 inner .. 2 outer, F (n x 3 x 3), sigma Cauchy (n x 3 x 3)."""
     r = np.hypot(X[:, 0], X[:, 1])
     key = {}
-    theta = np.round(np.arctan2(X[:, 1], X[:, 0]) * 1e6).astype(np.int64)
-    zq = np.round(X[:, 2] * 1e7).astype(np.int64)
-    for i in range(len(X)):
-        key.setdefault((theta[i], zq[i]), []).append(i)
-    snn, lj = [], []
+    for i, k in enumerate(column_keys(X)):
+        key.setdefault(k, []).append(i)
+    snn, lj, w = [], [], []
     for members in key.values():
         if len(members) != 3:
             continue
@@ -54,12 +75,18 @@ def column_patterns(X, layer, live, bad, F, sigma, lnJ):
         row = []
         for j in members:
             N = np.array([X[j, 0], X[j, 1], 0.0]) / r[j]
-            n = np.linalg.solve(F[j].T, N)
+            n = np.linalg.solve(F[j].T, N)  # F⁻ᵀN: the deformed normal of the reference surface r = const
             n /= np.linalg.norm(n)
             row.append(n @ sigma[j] @ n)
         snn.append(row)
         lj.append([lnJ[j] for j in members])
-    return np.array(snn).reshape(-1, 3), np.array(lj).reshape(-1, 3)
+        w.append([r[j] for j in members])
+    return np.array(snn).reshape(-1, 3), np.array(lj).reshape(-1, 3), np.array(w).reshape(-1, 3)
+
+
+def weighted_mean(a, w):
+    """Row-wise Σ w a / Σ w."""
+    return (a * w).sum(axis=1) / w.sum(axis=1)
 
 
 def main(argv):
@@ -119,14 +146,14 @@ def main(argv):
         exact = np.abs(taum / K - (lnJ - 3 * alpha * (T - T0))) < 1e-3
         r = np.hypot(X[:, 0], X[:, 1])
         layer = np.round((r - r.min()) / (r.max() - r.min()) * 2).astype(int)
-        snn, lj = column_patterns(X, layer, live, bad, F, sigma, lnJ)
+        snn, lj, w = column_patterns(X, layer, live, bad, F, sigma, lnJ)
         if len(snn):
             med = np.median(snn, axis=0) / 1e9
             ratio = np.median(snn[:, 1] / (0.5 * (snn[:, 0] + snn[:, 2])))
             cells = [out.name, f"{1e3 * t_ck:.3f}", f"{int(live.sum())}, {int(bad.sum())}",
                      f"{100 * exact[bad].mean():.0f} %", str(len(snn)),
                      f"{med[0]:+.2f} / {med[1]:+.2f} / {med[2]:+.2f}", f"{ratio:.2f}",
-                     f"{np.median(snn.mean(axis=1)) / 1e9:+.3f}", f"{np.median(lj.mean(axis=1)):+.4f}"]
+                     f"{np.median(weighted_mean(snn, w)) / 1e9:+.3f}", f"{np.median(weighted_mean(lj, w)):+.4f}"]
         else:
             cells = [out.name, f"{1e3 * t_ck:.3f}", f"{int(live.sum())}, {int(bad.sum())}",
                      f"{100 * exact[bad].mean():.0f} %" if bad.any() else "-", "0", "-", "-", "-", "-"]

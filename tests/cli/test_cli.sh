@@ -37,6 +37,7 @@ expect 2 "load.source" run "$src/cases/chao_2in.toml" --out keep --set load.sour
 expect 2 "allowed" run "$src/cases/chao_2in.toml" --out keep --set 'tube.length="-1 m"'
 expect 2 "meshfree.through_wall_filter" run "$src/cases/chao_2in.toml" --out keep --set meshfree.through_wall_filter=true --set 'material.model="elastic"'
 expect 2 "particles.layers = 3" run "$src/cases/chao_2in.toml" --out keep --set meshfree.through_wall_filter=true --set particles.layers=4
+expect 2 "particles.jitter = 0" run "$src/cases/chao_2in.toml" --out keep --set meshfree.through_wall_filter=true --set particles.jitter=0.1
 [ "$(cat keep/summary.json)" = "precious" ] && [ "$(ls keep)" = "summary.json" ] || { echo "FAIL: an invalid deck touched existing output"; fail=1; }
 
 expect 0 "results in" run "$src/cases/chao_2in.toml" --out res --threads 1 "${small[@]}" \

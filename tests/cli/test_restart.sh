@@ -78,6 +78,18 @@ check '[ $? -eq 0 ] && cmp -s wall_whole/history.csv wall_split/history.csv && c
   "through-wall scaling: history.csv and crack_map.csv of the continued run equal the run in one go"
 check '[ -n "$all" ] && [ "$(released wall_split)" = "$all" ]' "through-wall scaling: the continued run releases the same columns"
 
+# The same with meshfree.through_wall_filter: which columns a broken link splits (which the filter then leaves
+# alone) is rebuilt on restart from the broken links, not checkpointed, so the continued run must equal the run
+# in one go. At 8 MPa fragments cut loose split 7 columns by 80 us (premise), and the split falls after them.
+T=(--set 'load.pressure="8 MPa"' --set meshfree.through_wall_filter=true)
+splits() { grep -o '"split_columns": [0-9]*' "$1/summary.json" | grep -o '[0-9]*$'; }
+run --out twf_whole --set 'time.end="90 us"' "${T[@]}"; check '[ $? -eq 0 ]' "through-wall filter: run in one go"
+run --out twf_split --set 'time.end="80 us"' "${T[@]}"
+check '[ "$(splits twf_split)" -gt 0 ] 2>/dev/null' "through-wall filter: columns split before the restart ($(splits twf_split))"
+run --out twf_split --set 'time.end="90 us"' "${T[@]}" --restart
+check '[ $? -eq 0 ] && cmp -s twf_whole/history.csv twf_split/history.csv && cmp -s twf_whole/crack_map.csv twf_split/crack_map.csv' \
+  "through-wall filter: history.csv and crack_map.csv of the continued run equal the run in one go"
+
 # A stop by SIGTERM once the run is well under way, then a restart.
 "$bin" run "$case_toml" "${S[@]}" --out stop --set 'time.end="70 us"' >log.txt 2>&1 &
 pid=$!

@@ -1,10 +1,14 @@
 #!/usr/bin/python3
-"""The column patterns of scripts/validation/wall_mode.py on a wall whose answers are known: four columns of
-three layers at radius 20 mm, each given a wall-normal Cauchy stress by layer and turned as a rigid body (a
-rotation about the tube's axis and a tilt, so that the deformed normal F⁻ᵀN is not the reference radius) with a
-uniform dilation J = 1.01. The column whose middle member is below the limit, and the one with an eroded
-member, must be left out; the other two must come back with their σ_nn by layer exactly (to 1e-6 Pa) and their
-ln J = ln 1.01, and their order (inner, middle, outer) whatever the particles' order.
+"""The column patterns of scripts/validation/wall_mode.py on a wall whose answers are known: five columns of
+three layers at radius 20 mm, one of them on the θ = ±π seam (its members' θ either side of it), every position
+rounded to float32 as the VTU snapshot stores it. Each member is given a wall-normal Cauchy stress by layer,
+plus shear and an in-plane stress that must not count, under one deformation F = c R (I + γ e_t⊗N), a rotation
+after a shear of the reference radial direction N into the tangent e_t: F⁻ᵀN is then not along F N, so using
+the wrong normal shows. The column whose middle member is below the limit and the one with an eroded member must
+be left out; the others must come back with their σ_nn by layer exactly (to 100 Pa: the float32 positions turn
+N by ~6e-8 rad, which moves σ_nn by that times the 0.1 GPa shear), in the order inner, middle,
+outer whatever the particles' order, with ln J = ln det F and weights r; the weighted column mean of the mode
+pattern (1, −2, 1)-like must be what Σ r σ / Σ r gives by hand.
 Usage: test_wall_mode.py"""
 import sys
 from pathlib import Path
@@ -23,45 +27,57 @@ def rot(axis, angle):
 
 def main():
     fails = []
-    cols = [(0.3, 0.010, [-0.3e9, 0.65e9, -0.4e9], True), (1.1, 0.020, [0.2e9, -0.5e9, 0.25e9], True),
-            (2.0, 0.030, [0.1e9, 0.2e9, 0.1e9], True), (2.9, 0.040, [-0.6e9, 1.0e9, -0.5e9], False)]
-    X, layer, live, snn_want, sig, F = [], [], [], [], [], []
-    R = rot([0.2, 0.1, 1.0], 0.4)
-    Fk = 1.01 ** (1 / 3) * R
-    for theta, z, s_by_layer, alive in cols:
+    # (θ of each layer inner..outer, z, σ_nn by layer, all live)
+    cols = [((0.3,) * 3, 0.010, [-0.3e9, 0.65e9, -0.4e9], True),
+            ((1.1,) * 3, 0.020, [0.2e9, -0.5e9, 0.25e9], True),
+            ((2.0,) * 3, 0.030, [0.1e9, 0.2e9, 0.1e9], True),        # middle below the limit
+            ((2.9,) * 3, 0.040, [-0.6e9, 1.0e9, -0.5e9], False),     # outer member eroded
+            ((np.pi - 1e-9, -np.pi + 1e-9, np.pi - 2e-9), 0.700000013, [-0.2e9, 0.9e9, -0.6e9], True)]
+    X, layer, live, sig, F = [], [], [], [], []
+    for thetas, z, s_by_layer, alive in cols:
         for L in (2, 0, 1):  # members out of order
-            r = 0.0196 + 0.0003 * L
+            theta, r = thetas[L], 0.0196 + 0.0003 * L
             X.append([r * np.cos(theta), r * np.sin(theta), z])
             layer.append(L)
             live.append(alive or L != 2)
             N = np.array([np.cos(theta), np.sin(theta), 0.0])
+            et = np.array([-np.sin(theta), np.cos(theta), 0.0])
+            Fk = 1.004 * rot([0.2, 0.1, 1.0], 0.4) @ (np.eye(3) + 0.3 * np.outer(et, N))
             n = np.linalg.solve(Fk.T, N)
             n /= np.linalg.norm(n)
-            # σ = s n⊗n plus a shear in the plane normal to n (it must not count in σ_nn)
             t = np.cross(n, [0, 0, 1.0])
             t /= np.linalg.norm(t)
+            # σ_nn n⊗n, a shear in the plane of n and t, and an in-plane stress along t: only the first is σ_nn
             sig.append(s_by_layer[L] * np.outer(n, n) + 0.1e9 * (np.outer(t, n) + np.outer(n, t)) +
                        0.05e9 * np.outer(t, t))
             F.append(Fk)
-    X, layer, live, sig, F = np.array(X), np.array(layer), np.array(live), np.array(sig), np.array(F)
+    X = np.array(X, dtype=np.float32).astype(np.float64)
+    layer, live, sig, F = np.array(layer), np.array(live), np.array(sig), np.array(F)
     sm = np.trace(sig, axis1=1, axis2=2) / 3
     bad = live & (np.abs(sm) > 0.1e9)
     lnJ = np.log(np.linalg.det(F))
-    snn, lj = wall_mode.column_patterns(X, layer, live, bad, F, sig, lnJ)
+    snn, lj, w = wall_mode.column_patterns(X, layer, live, bad, F, sig, lnJ)
     want = [c[2] for c in cols if c[3] and abs(c[2][1] / 3 + 0.05e9 / 3) > 0.1e9]
     if len(snn) != len(want):
         fails.append(f"{len(snn)} columns, want {len(want)}")
     else:
         got = sorted(map(tuple, snn))
-        for g, w in zip(got, sorted(map(tuple, want))):
-            if np.max(np.abs(np.array(g) - np.array(w))) > 1e-6:
-                fails.append(f"sigma_nn {g}, want {w}")
-        if np.max(np.abs(lj - np.log(1.01))) > 1e-12:
+        for g, wv in zip(got, sorted(map(tuple, want))):
+            if np.max(np.abs(np.array(g) - np.array(wv))) > 100.0:
+                fails.append(f"sigma_nn {g}, want {wv}")
+        if np.max(np.abs(lj - np.log(np.linalg.det(F[0])))) > 1e-12:
             fails.append(f"ln J {lj}")
+        r_by_layer = 0.0196 + 0.0003 * np.arange(3)
+        if np.max(np.abs(w - r_by_layer)) > 1e-8:
+            fails.append(f"weights {w}")
+        k = [tuple(g) for g in snn].index(min(map(tuple, snn), key=lambda g: -g[1]))  # the seam column (0.9 GPa)
+        by_hand = (r_by_layer * np.array([-0.2e9, 0.9e9, -0.6e9])).sum() / r_by_layer.sum()
+        if abs(wall_mode.weighted_mean(snn, w)[k] - by_hand) > 100.0:
+            fails.append(f"weighted column mean {wall_mode.weighted_mean(snn, w)[k]}, by hand {by_hand}")
     if fails:
         print("FAIL:\n  " + "\n  ".join(fails))
         sys.exit(1)
-    print(f"wall_mode: {len(snn)} columns with their sigma_nn by layer as built")
+    print(f"wall_mode: {len(snn)} columns (one across the seam) with their sigma_nn by layer as built")
 
 
 if __name__ == "__main__":

@@ -224,3 +224,72 @@ TEST(WallFilter, LeavesAColumnThatABrokenLinkSplitsAlone) {
 }
 
 }  // namespace detfrac::test
+
+namespace detfrac::test {
+
+// With material.mean_stress_limit set, the limit holds after the filter as well: τ_m = (L, L, −L) by layer
+// (inner, middle, outer) fits to about (4L/3, L/3, −2L/3), past the limit at the inner face; with the limit
+// the inner member stops at L. Without the limit the same state must pass it (premise).
+TEST(WallFilter, TheMeanStressLimitHoldsAfterTheFilter) {
+  const double L = 0.5e9;
+  double worst[2];
+  for (const bool limited : {false, true}) {
+    std::vector<std::string> sets = kTube;
+    sets.push_back("meshfree.through_wall_filter=true");
+    if (limited) sets.push_back("material.mean_stress_limit=\"0.5 GPa\"");
+    Sim sim(sets);
+    const auto& t = sim.setup.tube;
+    std::vector<Eigen::Matrix3d> tau(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i)
+      tau[i] = (t.layer[i] == 2 ? -L : L) * Eigen::Matrix3d::Identity();
+    set_stress(sim, tau);
+    sim.solid->step(sim.timers);
+    worst[limited] = 0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      worst[limited] = std::max(worst[limited], std::abs(sim.solid->cauchy_stress(i).trace() / 3));
+  }
+  std::printf(
+      "  largest |sigma_m| after the filter: %.4g GPa without the limit, %.4g GPa with it (L = 0.5)\n",
+      worst[0] / 1e9, worst[1] / 1e9);
+  EXPECT_GT(worst[0], 1.2 * L) << "premise: the fit passes the limit";
+  EXPECT_LE(worst[1], L * (1 + 1e-12));
+}
+
+// The work identity Σ_J f_J · du_J = Σ_I V_I P_I : dF_I with the filter on, on a notched viscoplastic tube
+// that cracks (Fracture.ConjugateGather... without it): the filter changes P after the update, and the stress
+// work books ½ ΔP : dF, so the two works must still agree in every step that rebuilds nothing (without that
+// booking they differ by 9.7e-4 here). Steps that break links are left out, as there.
+TEST(WallFilter, TheForcesWorkStillEqualsTheStressWork) {
+  Sim sim({"tube.length=\"60 mm\"", "tube.ends=\"clamped\"", "notch.z_center=\"30 mm\"",
+           "notch.length=\"25.4 mm\"", "notch.depth=\"0.6 mm\"", "notch.width=\"0.3 mm\"",
+           "particles.spacing=\"2 mm\"", "material.model=\"thermo_viscoplastic\"", "load.source=\"static\"",
+           "load.pressure=\"5 MPa\"", "load.ramp=\"50 us\"", "fracture.enabled=true",
+           "fracture.stress=\"through_thickness\"", "fracture.threshold_factor=1",
+           "fracture.energy=\"12 kJ/m^2\"", "meshfree.through_wall_filter=true", "time.end=\"150 us\""});
+  double iw = 0, sw = 0, clean_abs = 0, clean_scale = 0;
+  std::int64_t links_prev = 0, clean_after = 0;
+  sim.run([&](double, const std::vector<double>&) {
+    const auto& e = sim.solid->energies();
+    const std::int64_t links = sim.breaker->broken_links();
+    if (links == links_prev) {
+      clean_abs += std::abs((e.internal_work_J - iw) - (e.stress_work_J - sw));
+      clean_scale += std::abs(e.internal_work_J - iw);
+      if (links > 0) ++clean_after;
+    }
+    links_prev = links;
+    iw = e.internal_work_J;
+    sw = e.stress_work_J;
+  });
+  std::printf(
+      "  filter on: work identity %.1e over the clean steps (%lld after the first break); W_int %.4f J, "
+      "%lld links; largest mean stress removed %.3g MPa, %lld columns in the last step\n",
+      clean_abs / clean_scale, static_cast<long long>(clean_after), iw, static_cast<long long>(links_prev),
+      sim.solid->through_wall_removed_max_Pa() / 1e6,
+      static_cast<long long>(sim.solid->through_wall_filtered()));
+  EXPECT_GT(links_prev, 1000) << "premise: the tube cracks";
+  EXPECT_GT(clean_after, 1000) << "premise: steps after cracking that rebuild nothing";
+  EXPECT_GT(sim.solid->through_wall_removed_max_Pa(), 1e6) << "premise: the filter acts";
+  EXPECT_LT(clean_abs, 1e-6 * clean_scale);
+}
+
+}  // namespace detfrac::test

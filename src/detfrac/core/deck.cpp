@@ -216,13 +216,15 @@ std::vector<KeySpec> build_schema() {
       "After each viscoplastic update, remove from the mean stress of every intact wall column of three "
       "layers the part that is neither constant nor linear through the wall: the three members' Kirchhoff "
       "mean stress is replaced by its volume-weighted linear fit in the current through-wall coordinate. "
-      "That part does no work against any motion the MLS functions reproduce, so no smooth deformation "
-      "makes it or relaxes it, and plastic flow (volume-preserving) cannot either; left alone it grows "
-      "beside the cracks to +/-0.6 GPa (docs/theory.md section 3, \"The through-wall mean-stress mode\"). "
-      "The column's volume average (the `through_thickness` criterion's stress), its membrane and bending "
-      "parts, and the deviators are unchanged. A column is left alone once a link between two of its "
-      "members is broken or a member is eroded or cut loose. Needs material.model = "
-      "\"thermo_viscoplastic\" and particles.layers = 3. Counted as `solid.through_wall_filter`.",
+      "That part does no work against any motion the MLS functions reproduce (exactly while the column "
+      "deforms uniformly), so no smooth deformation relaxes it and plastic flow (volume-preserving) cannot "
+      "either; left alone it grows beside the cracks to +/-0.6 GPa (docs/theory.md section 3, \"The "
+      "through-wall mean-stress mode\"). The column's sum of V tau_m, its membrane and bending parts and the "
+      "deviators are kept (the `through_thickness` criterion's average of V sigma = V tau/J to the layers' "
+      "differences of J). A column is left alone once a link between two of its members is broken or a "
+      "member is eroded or cut loose (or waiting to be). With material.mean_stress_limit set, the limit "
+      "holds after the filter too. Needs material.model = \"thermo_viscoplastic\", particles.layers = 3 "
+      "and particles.jitter = 0. Counted as `solid.through_wall_filter`.",
       [](Case& c, bool v) { c.meshfree.through_wall_filter = v; }));
   // [material]
   s.push_back(enumeration(
@@ -985,6 +987,11 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
     v.error(at("meshfree.through_wall_filter"), "meshfree.through_wall_filter",
             "true needs material.model = \"thermo_viscoplastic\" (it edits the viscoplastic law's stored "
             "stress; the elastic law's stress is a function of F); allowed with \"elastic\": false");
+  if (c.meshfree.through_wall_filter && c.particles.jitter != 0)
+    v.error(at("meshfree.through_wall_filter"), "meshfree.through_wall_filter",
+            "true needs particles.jitter = 0: a jittered column's members are not on one line, so a field "
+            "linear in X can take any three values on them and no mode of theirs is free of work; allowed "
+            "with a jittered lattice: false");
   if (c.meshfree.through_wall_filter && c.particles.layers != 3)
     v.error(at("meshfree.through_wall_filter"), "meshfree.through_wall_filter",
             fmt::format("true needs particles.layers = 3 (the mode it removes is that of three layers), not "

@@ -1009,6 +1009,7 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
                                    {"most_in_a_step", sol.mean_stress_limited_max()}};
     if (c.meshfree.through_wall_filter)
       sj["through_wall_filter"] = {{"columns_last_step", sol.through_wall_filtered()},
+                                   {"split_columns", sol.through_wall_split_columns()},
                                    {"largest_removed_Pa", sol.through_wall_removed_max_Pa()}};
     sj["linear_fallbacks"] = s.shapes.linear_fallbacks;
     sj["energy_error_max"] = energy_error_max;

@@ -419,7 +419,7 @@ void Solid::compute_forces(const std::vector<Eigen::Vector3d>& x, double t,
   if (wall_filter_ && mode == Mode::advance && bad < 0) {
     std::optional<PhaseTimers::Scope> s;
     if (timers) s.emplace(*timers, "kinematics+material");
-    stress_work += filter_through_wall_mode();
+    stress_work += filter_through_wall_mode(x);
   }
   strain_energy_ = energy;
   stress_work_step_J_ = stress_work;
@@ -537,7 +537,7 @@ std::uint8_t Solid::screen_of(const Eigen::Matrix3d& P, const Eigen::Matrix3d& F
   return bound >= screen_Pa_ * F.determinant() ? 1 : 0;
 }
 
-double Solid::filter_through_wall_mode() {
+double Solid::filter_through_wall_mode(const std::vector<Eigen::Vector3d>& x) {
   // Three layers carry three mean stresses per column; compatible motions give them only a constant and a
   // linear part through the wall (their divergence is linear there for every field the MLS functions
   // reproduce), so the rest, d with Σ V d = 0 and Σ V d ρ = 0 on the column, does no work against any such
@@ -556,6 +556,7 @@ double Solid::filter_through_wall_mode() {
     }
   }
   const std::size_t n_cols = column_offset_.size() - 1;
+  const double limit_Pa = case_.material.mean_stress_limit_Pa;
   std::int64_t filtered = 0;
   double removed_max_Pa = 0, work = 0;
 #pragma omp parallel for schedule(static) reduction(+ : filtered, work) reduction(max : removed_max_Pa)
@@ -576,12 +577,12 @@ double Solid::filter_through_wall_mode() {
       if (std::hypot(X_[i].x(), X_[i].y()) < std::hypot(X_[in].x(), X_[in].y())) in = i;
       if (std::hypot(X_[i].x(), X_[i].y()) > std::hypot(X_[out].x(), X_[out].y())) out = i;
     }
-    const Eigen::Vector3d chord = x_[out] - x_[in];
+    const Eigen::Vector3d chord = x[out] - x[in];
     if (!(chord.norm() > 0)) continue;
     const Eigen::Vector3d ehat = chord.normalized();
     double w = 0, wr = 0, wt = 0, rho[3], tm[3];
     for (std::size_t q = 0; q < 3; ++q) {
-      rho[q] = (x_[m[q]] - x_[in]).dot(ehat);
+      rho[q] = (x[m[q]] - x[in]).dot(ehat);
       tm[q] = vp_state_[m[q]].tau.trace() / 3.0;
       w += volume_[m[q]];
       wr += volume_[m[q]] * rho[q];
@@ -598,9 +599,16 @@ double Solid::filter_through_wall_mode() {
     ++filtered;
     for (std::size_t q = 0; q < 3; ++q) {
       const std::size_t i = m[q];
-      const double d = tm[q] - (t_bar + slope * (rho[q] - rho_bar));
-      vp_state_[i].tau.diagonal().array() -= d;
       const Eigen::Matrix3d& F = F_[i];
+      double d = tm[q] - (t_bar + slope * (rho[q] - rho_bar));
+      if (limit_Pa > 0) {
+        // The fit may carry a member past material.mean_stress_limit (three values at ±L fit to 4L/3 at a
+        // face): the limit holds after the filter too.
+        const double t_max = F.determinant() * limit_Pa, t_new = tm[q] - d;
+        if (t_new > t_max) d = tm[q] - t_max;
+        if (t_new < -t_max) d = tm[q] + t_max;
+      }
+      vp_state_[i].tau.diagonal().array() -= d;
       const Eigen::Matrix3d dP = -d * F.inverse().transpose();
       // The trapezoid of compute_forces booked ½ (P_old + P) : dF with the unfiltered P.
       work += volume_[i] * 0.5 * (-d) * dF_trace_[i];

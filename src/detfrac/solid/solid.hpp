@@ -9,6 +9,7 @@
 // integration (efg_notes.md). docs/theory.md gives the reasons for this choice.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -124,6 +125,10 @@ class Solid {
   // restart) began, Pa.
   std::int64_t through_wall_filtered() const { return wall_filtered_; }
   double through_wall_removed_max_Pa() const { return wall_removed_max_Pa_; }
+  // Columns the filter has seen split by a broken link between two of their members (as of its last call).
+  std::int64_t through_wall_split_columns() const {
+    return static_cast<std::int64_t>(std::count(column_split_.begin(), column_split_.end(), std::uint8_t{1}));
+  }
   bool eroded(std::size_t i) const { return !eroded_.empty() && eroded_[i] != 0; }
   bool detached(std::size_t i) const { return !detached_.empty() && detached_[i] != 0; }
   double mass_ratio(std::size_t i) const { return mass0_.empty() ? 1.0 : mass_[i] / mass0_[i]; }  // m / m0
@@ -311,9 +316,9 @@ class Solid {
   std::vector<double> dF_trace_;
   std::int64_t wall_filtered_ = 0;
   double wall_removed_max_Pa_ = 0;
-  // Takes the through-wall mode off the Kirchhoff mean stress of every intact 3-member column, after the
-  // material update; returns the change of the step's stress work Σ V ½ ΔP : dF.
-  double filter_through_wall_mode();
+  // Takes the through-wall mode off the Kirchhoff mean stress of every intact 3-member column placed at x,
+  // after the material update; returns the change of the step's stress work Σ V ½ ΔP : dF.
+  double filter_through_wall_mode(const std::vector<Eigen::Vector3d>& x);
   // 1 if the Gershgorin bound on τ = P Fᵀ reaches J σ_screen (the local screen of the criterion).
   std::uint8_t screen_of(const Eigen::Matrix3d& P, const Eigen::Matrix3d& F) const;
   double eroded_J_ = 0;  // stored energy of the particles eroded in the last compute_forces (hyperelastic)
