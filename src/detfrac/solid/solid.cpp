@@ -541,10 +541,11 @@ double Solid::filter_through_wall_mode(const std::vector<Eigen::Vector3d>& x) {
   // Three layers carry three mean stresses per column; compatible motions give them only a constant and a
   // linear part through the wall (their divergence is linear there for every field the MLS functions
   // reproduce), so the rest, d with Σ V d = 0 and Σ V d ρ = 0 on the column, does no work against any such
-  // motion: no smooth deformation builds it or relaxes it, and the volume-preserving flow cannot. Beside the
-  // cracks it grows from the rebuilt rows (docs/theory.md §3) until its hydrostatic tension alone passes
-  // the flow stress. The V-weighted linear fit in the current through-wall coordinate ρ keeps the column's
-  // Σ V τ_m (the through_thickness criterion's average) and the linear part, and takes d off.
+  // motion (exactly while F is uniform over the column): no smooth deformation relaxes it, and the
+  // volume-preserving flow cannot. Beside the cracks it grows (docs/theory.md §3) until its hydrostatic
+  // tension alone passes the flow stress. The V-weighted linear fit in the current through-wall coordinate ρ
+  // keeps the column's Σ V τ_m and the linear part, and takes d off (the through_thickness criterion's
+  // average of τ/J moves only by the layers' differences of J).
   if (breaker_) {
     const auto& broken = breaker_->broken();
     for (const auto end = static_cast<std::int64_t>(broken.size()); links_seen_by_filter_ < end;
