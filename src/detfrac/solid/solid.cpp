@@ -94,6 +94,18 @@ Solid::Solid(const Case& c, const geometry::TubeParticles& tube, const meshfree:
   if (wall_filter_) {
     column_split_.assign(column_offset_.size() - 1, 0);
     dF_trace_.assign(n, 0.0);
+    column_ends_.assign(column_offset_.size() - 1, {-1, -1});
+    for (std::size_t k = 0; k + 1 < column_offset_.size(); ++k) {
+      if (column_offset_[k + 1] - column_offset_[k] != 3) continue;
+      auto radius_m = [&](std::int32_t i) {
+        const auto& X = X_[static_cast<std::size_t>(i)];
+        return std::hypot(X.x(), X.y());
+      };
+      const auto* first = column_member_.data() + column_offset_[k];
+      const auto [lo, hi] = std::minmax_element(
+          first, first + 3, [&](std::int32_t a, std::int32_t b) { return radius_m(a) < radius_m(b); });
+      column_ends_[k] = {*lo, *hi};
+    }
   }
 
   fixed_.assign(n, 0);
@@ -573,11 +585,8 @@ double Solid::filter_through_wall_mode(const std::vector<Eigen::Vector3d>& x) {
     }
     if (!intact) continue;
     // ρ along the chord from the innermost to the outermost member (by reference radius).
-    std::size_t in = m[0], out = m[0];
-    for (auto i : m) {
-      if (std::hypot(X_[i].x(), X_[i].y()) < std::hypot(X_[in].x(), X_[in].y())) in = i;
-      if (std::hypot(X_[i].x(), X_[i].y()) > std::hypot(X_[out].x(), X_[out].y())) out = i;
-    }
+    const auto in = static_cast<std::size_t>(column_ends_[k][0]),
+               out = static_cast<std::size_t>(column_ends_[k][1]);
     const Eigen::Vector3d chord = x[out] - x[in];
     if (!(chord.norm() > 0)) continue;
     const Eigen::Vector3d ehat = chord.normalized();

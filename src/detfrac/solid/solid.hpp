@@ -10,6 +10,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -314,6 +315,9 @@ class Solid {
   std::vector<std::uint8_t> column_split_;
   std::int64_t links_seen_by_filter_ = 0;
   std::vector<double> dF_trace_;
+  // Per column, its innermost and outermost member by reference radius (−1: not a 3-member column), fixed
+  // at construction: the filter's chord runs between them.
+  std::vector<std::array<std::int32_t, 2>> column_ends_;
   std::int64_t wall_filtered_ = 0;
   double wall_removed_max_Pa_ = 0;
   // Takes the through-wall mode off the Kirchhoff mean stress of every intact 3-member column placed at x,
