@@ -26,6 +26,8 @@ import csv
 import sys
 from pathlib import Path
 
+import script_args
+
 COLUMNS = ("external_work_J", "kinetic_J", "stress_work_J", "strain_energy_J", "cohesive_J", "mass_scaling_J",
            "broken_links", "added_mass_kg")
 
@@ -92,29 +94,15 @@ def bursts(out, threshold_J):
 
 
 def main(argv):
-    at_ms, threshold, md, runs = [0.5, 1, 1.5, 2, 3], 0.5, False, []
-    i = 0
-    while i < len(argv):
-        a = argv[i]
-        if a == "--at":
-            at_ms = [float(v) for v in argv[i + 1].split(",")]
-            i += 1
-        elif a == "--bursts":
-            threshold = float(argv[i + 1])
-            i += 1
-        elif a == "--markdown":
-            md = True
-        elif a.startswith("-"):
-            sys.exit(f"energy_budget.py: unknown option {a} (allowed: --at, --bursts, --markdown)")
-        else:
-            path, _, label = a.partition("=")
-            runs.append((path, label or Path(path).name))
-        i += 1
-    if not runs:
-        sys.exit(__doc__)
+    ap = script_args.parser("energy_budget.py", __doc__, "OUT_DIR[=LABEL]")
+    ap.add_argument("--at", type=script_args.floats, default=[0.5, 1, 1.5, 2, 3], help="ms, comma-separated")
+    ap.add_argument("--bursts", type=float, default=0.5, help="J")
+    a = ap.parse_args(argv)
+    threshold, at_ms, md = a.bursts, a.at, a.markdown
+    runs = [(path, label or Path(path).name) for path, _, label in (r.partition("=") for r in a.runs)]
     for path, label in runs:
         if not (Path(path) / "history.csv").exists():
-            sys.exit(f"energy_budget.py: {path}/history.csv not found (a run's output folder is needed)")
+            script_args.refuse(f"energy_budget.py: {path}/history.csv not found (a run's output folder is needed)")
     cols = ("t (ms)", "W_ext", "KE", "W_σ", "U", "W_coh", "W_ms", "links", "added (g)", "open (cm²)",
             "vented (%)", "ligament")
     for path, label in runs:

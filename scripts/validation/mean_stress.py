@@ -23,6 +23,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "plots"))
 import detfrac_vtu  # noqa: E402
+import script_args  # noqa: E402
 
 
 def counts(stress, eroded, limits_Pa, damage=None):
@@ -39,25 +40,11 @@ def counts(stress, eroded, limits_Pa, damage=None):
 
 
 def main(argv):
-    times_ms, limits_GPa, md, runs = [0.3, 0.44, 0.6, 1, 2, 3], [0.5, 1.0], False, []
-    i = 0
-    while i < len(argv):
-        a = argv[i]
-        if a == "--times":
-            times_ms = [float(v) for v in argv[i + 1].split(",")]
-            i += 1
-        elif a == "--limits":
-            limits_GPa = [float(v) for v in argv[i + 1].split(",")]
-            i += 1
-        elif a == "--markdown":
-            md = True
-        elif a.startswith("-"):
-            sys.exit(f"mean_stress.py: unknown option {a} (allowed: --times, --limits, --markdown)")
-        else:
-            runs.append(Path(a))
-        i += 1
-    if not runs:
-        sys.exit(__doc__)
+    ap = script_args.parser("mean_stress.py", __doc__, "OUT_DIR")
+    ap.add_argument("--times", type=script_args.floats, default=[0.3, 0.44, 0.6, 1, 2, 3], help="ms, comma-separated")
+    ap.add_argument("--limits", type=script_args.floats, default=[0.5, 1.0], help="GPa, comma-separated")
+    a = ap.parse_args(argv)
+    times_ms, limits_GPa, md, runs = a.times, a.limits, a.markdown, [Path(r) for r in a.runs]
     head = ["run", "t (ms)", "live"] + [f"σ_m > {L:g} / < −{L:g} GPa" for L in limits_GPa] + ["max / min σ_m (GPa)"]
     print("| " + " | ".join(head) + " |" if md else "  ".join(head))
     if md:
@@ -65,7 +52,7 @@ def main(argv):
     for out in runs:
         pvd = out / "particles.pvd"
         if not pvd.exists():
-            sys.exit(f"mean_stress.py: {pvd} not found (a run's output folder is needed)")
+            script_args.refuse(f"mean_stress.py: {pvd} not found (a run's output folder is needed)")
         series = detfrac_vtu.read_pvd(pvd)
         seen = set()
         for t_ms in times_ms:
@@ -76,7 +63,7 @@ def main(argv):
             snap = detfrac_vtu.read_vtu(path)
             f = snap["fields"]
             if "stress" not in f:
-                sys.exit(f"mean_stress.py: {path} has no stress field (output.fields)")
+                script_args.refuse(f"mean_stress.py: {path} has no stress field (output.fields)")
             live, c, smax, smin = counts(f["stress"], f.get("eroded"), [1e9 * L for L in limits_GPa],
                                               f.get("damage"))
             cells = [out.name, f"{1e3 * t:.2f}", str(live)] + [f"{a} / {b}" for a, b in c] + \

@@ -27,13 +27,14 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "plots"))
 import detfrac_vtu  # noqa: E402
+import script_args  # noqa: E402
 
 
 def deck_number(toml, key):
     """The leading number of key = "..." (or key = number) in the resolved deck's text."""
     m = re.search(r"^\s*" + re.escape(key) + r"\s*=\s*\"?\s*([-+0-9.eE]+)", toml, re.M)
     if not m:
-        sys.exit(f"wall_mode.py: the checkpoint's resolved deck has no {key}")
+        script_args.refuse(f"wall_mode.py: the checkpoint's resolved deck has no {key}")
     return float(m.group(1))
 
 
@@ -90,22 +91,10 @@ def weighted_mean(a, w):
 
 
 def main(argv):
-    limit_GPa, md, runs = 0.5, False, []
-    i = 0
-    while i < len(argv):
-        a = argv[i]
-        if a == "--limit":
-            limit_GPa = float(argv[i + 1])
-            i += 1
-        elif a == "--markdown":
-            md = True
-        elif a.startswith("-"):
-            sys.exit(f"wall_mode.py: unknown option {a} (allowed: --limit, --markdown)")
-        else:
-            runs.append(Path(a))
-        i += 1
-    if not runs:
-        sys.exit(__doc__)
+    ap = script_args.parser("wall_mode.py", __doc__, "OUT_DIR")
+    ap.add_argument("--limit", type=float, default=0.5, help="GPa")
+    a = ap.parse_args(argv)
+    limit_GPa, md, runs = a.limit, a.markdown, [Path(r) for r in a.runs]
     import h5py
     head = ["run", "t (ms)", f"live, |σ_m| > {limit_GPa:g} GPa", "τ_m = K ln J − 3Kα ΔT", "columns",
             "σ_nn in / mid / out (GPa)", "mid / faces", "column σ_nn (GPa)", "column ln J"]
@@ -116,15 +105,15 @@ def main(argv):
         ck_path, pvd = out / "checkpoint.h5", out / "particles.pvd"
         for p in (ck_path, pvd):
             if not p.exists():
-                sys.exit(f"wall_mode.py: {p} not found (a run's output folder with a checkpoint is needed)")
+                script_args.refuse(f"wall_mode.py: {p} not found (a run's output folder with a checkpoint is needed)")
         ck = h5py.File(ck_path, "r")
         t_ck = float(ck["solid.times"][0, 0])
         t, path = min(detfrac_vtu.read_pvd(pvd), key=lambda s: abs(s[0] - t_ck))
         if abs(t - t_ck) > 1e-7:
-            sys.exit(f"wall_mode.py: no snapshot at the checkpoint's time {t_ck:.6g} s in {pvd} (nearest {t:.6g} s)")
+            script_args.refuse(f"wall_mode.py: no snapshot at the checkpoint's time {t_ck:.6g} s in {pvd} (nearest {t:.6g} s)")
         snap = detfrac_vtu.read_vtu(path)
         if "displacement" not in snap["fields"]:
-            sys.exit(f"wall_mode.py: {path} has no displacement field (output.fields)")
+            script_args.refuse(f"wall_mode.py: {path} has no displacement field (output.fields)")
         X = snap["points"] - snap["fields"]["displacement"]
         toml = bytes(ck["run.resolved_toml"][:, 0]).decode()
         E, nu = deck_number(toml, "youngs_modulus") * 1e9, deck_number(toml, "poisson_ratio")

@@ -8,9 +8,13 @@ the wrong normal shows. The column whose middle member is below the limit and th
 be left out; the others must come back with their σ_nn by layer exactly (to 100 Pa: the float32 positions turn
 N by ~6e-8 rad, which moves σ_nn by that times the 0.1 GPa shear), in the order inner, middle,
 outer whatever the particles' order, with ln J = ln det F and weights r; the weighted column mean of the mode
-pattern (1, −2, 1)-like must be what Σ r σ / Σ r gives by hand.
+pattern (1, −2, 1)-like must be what Σ r σ / Σ r gives by hand. The run-folder scripts' command line
+(script_args.py): a folder without a checkpoint or history.csv, an unknown option, a bad number and no folder at
+all each exit 2 naming what is wrong.
 Usage: test_wall_mode.py"""
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -74,6 +78,15 @@ def main():
         by_hand = (r_by_layer * np.array([-0.2e9, 0.9e9, -0.6e9])).sum() / r_by_layer.sum()
         if abs(wall_mode.weighted_mean(snn, w)[k] - by_hand) > 100.0:
             fails.append(f"weighted column mean {wall_mode.weighted_mean(snn, w)[k]}, by hand {by_hand}")
+    # The command line of the run-folder scripts (script_args.py): bad input is exit 2 and names what is wrong.
+    here = Path(__file__).resolve().parents[2] / "scripts" / "validation"
+    with tempfile.TemporaryDirectory() as d:
+        for script, args, names in (("wall_mode.py", [d], "checkpoint"), ("wall_mode.py", [d, "--bogus"], "--bogus"),
+                                    ("mean_stress.py", [d, "--times", "1,x"], "--times"),
+                                    ("energy_budget.py", [d], "history.csv"), ("energy_budget.py", [], "OUT_DIR")):
+            p = subprocess.run([sys.executable, str(here / script)] + args, capture_output=True, text=True)
+            if p.returncode != 2 or names not in p.stderr:
+                fails.append(f"{script} {args[1:]}: exit {p.returncode}, stderr {p.stderr.strip()[-120:]!r}")
     if fails:
         print("FAIL:\n  " + "\n  ".join(fails))
         sys.exit(1)
