@@ -24,7 +24,9 @@ the 0.59 ms of the 280k run). What is physics and what is baseline:
     44.2 / 44.2 / 44.2 / 41.0 / 50.5 / 56.8 / 41.0 mm upstream (mean 46.0, sd 5.7) and
     47.3 / 56.8 / 47.3 / 44.2 / 28.4 / 39.4 / 67.9 mm downstream (mean 47.3, sd 12.6), for safety 0.8 (the
     shipped deck, first), 0.7999, 0.8001, 0.7998, 0.8002, 0.7997, 0.8003; downstream arcs
-    153 / 153 / 149 / 108 / 126 / 149 / 162 deg, every member branched on both sides. A 0.01 % change of the
+    153 / 153 / 149 / 108 / 126 / 149 / 162 deg, every member branched on both sides. The same code on the
+    machine of sessions 30-37 draws other members (the shipped one runs 47.3 / 41.0 mm, and two of its seven
+    fall outside this band; docs/validation.md, session 30), so the band is one machine's seven, not a bound. A 0.01 % change of the
     step is far below any physical or discretisation effect, so the spread is how far rounding-level detail
     moves a crack of this model at 34.6k particles, and a tighter band would test rounding. Why the values
     are right: the thread count does not enter (2 threads reproduce the 1-thread run to the last digit); the
