@@ -13,7 +13,12 @@ fragment whose stale stress acts on nothing, and is not counted live). For the l
   * over the complete columns (three members, all live) whose middle member is one of them: the median
     wall-normal Cauchy stress σ_nn by layer (n = F⁻ᵀN / |F⁻ᵀN|, N the reference radial direction), the median
     ratio of the middle's σ_nn to the faces' mean (the mode (1, −2, 1) gives −2), and the median column mean
-    of σ_nn and of ln J, weighted by the layers' volumes (∝ r; the mode's weighted mean is zero).
+    of σ_nn and of ln J, weighted by the layers' volumes (∝ r; the mode's weighted mean is zero);
+  * over the complete live columns with a cracked member (damage > 0): the mode's amplitude in ln J, the
+    middle member's ln J less the r-weighted linear fit through the column (its 90th percentile and largest
+    magnitude, and how many columns pass 0.01 and 0.03). The hypoelastic mean stress K ln J resists that
+    motion; the filter and the mean-stress limit take that resistance away, and this shows what the motion
+    does then (docs/validation.md, session 37).
 K = E/(3(1 − 2ν)), α and the reference temperature come from the run's resolved deck in the checkpoint. The
 check of τ_m uses K at the reference temperature: with material.temperature_dependence = "seed" the share is lower
 for hot particles, and with the filter or the mean-stress limit on it is not expected to hold (both change τ_m
@@ -85,6 +90,38 @@ def column_patterns(X, layer, live, bad, F, sigma, lnJ):
     return np.array(snn).reshape(-1, 3), np.array(lj).reshape(-1, 3), np.array(w).reshape(-1, 3)
 
 
+def mode_residual(g, r, w):
+    """Row-wise: the middle member's part of g (n x 3, inner .. outer) that the w-weighted linear fit in r
+    leaves, g_1 − (a + b r_1): the through-wall mode's amplitude in g, what the filter takes off τ_m. Adding
+    a + b r to a row leaves it unchanged; for equal weights and spacing it is (2/3)(g_1 − (g_0 + g_2)/2)."""
+    W = w.sum(axis=1)
+    rb, gb = (w * r).sum(axis=1) / W, (w * g).sum(axis=1) / W
+    b = (w * (r - rb[:, None]) * (g - gb[:, None])).sum(axis=1) / (w * (r - rb[:, None]) ** 2).sum(axis=1)
+    return g[:, 1] - (gb + b * (r[:, 1] - rb))
+
+
+def kinematic_mode(X, layer, live, lnJ, cracked):
+    """Per complete live column: the ln J mode amplitude (mode_residual with weights r) and whether any member
+    is cracked. Where the mean stress follows ln J (the hypoelastic law), that stress holds this motion back;
+    with the filter or the mean-stress limit nothing volumetric does."""
+    r = np.hypot(X[:, 0], X[:, 1])
+    key = {}
+    for i, k in enumerate(column_keys(X)):
+        key.setdefault(k, []).append(i)
+    rows, rr, cr = [], [], []
+    for members in key.values():
+        if len(members) != 3:
+            continue
+        members = sorted(members, key=lambda j: layer[j])
+        if [layer[j] for j in members] != [0, 1, 2] or not all(live[j] for j in members):
+            continue
+        rows.append([lnJ[j] for j in members])
+        rr.append([r[j] for j in members])
+        cr.append(any(cracked[j] for j in members))
+    rows, rr = np.array(rows).reshape(-1, 3), np.array(rr).reshape(-1, 3)
+    return mode_residual(rows, rr, rr), np.array(cr, dtype=bool)
+
+
 def weighted_mean(a, w):
     """Row-wise Σ w a / Σ w."""
     return (a * w).sum(axis=1) / w.sum(axis=1)
@@ -97,7 +134,8 @@ def main(argv):
     limit_GPa, md, runs = a.limit, a.markdown, [Path(r) for r in a.runs]
     import h5py
     head = ["run", "t (ms)", f"live, |σ_m| > {limit_GPa:g} GPa", "τ_m = K ln J − 3Kα ΔT", "columns",
-            "σ_nn in / mid / out (GPa)", "mid / faces", "column σ_nn (GPa)", "column ln J"]
+            "σ_nn in / mid / out (GPa)", "mid / faces", "column σ_nn (GPa)", "column ln J",
+            "ln J mode, cracked columns: p90 / max, > 0.01, > 0.03"]
     print("| " + " | ".join(head) + " |" if md else "  ".join(head))
     if md:
         print("|" + "---|" * len(head))
@@ -136,16 +174,21 @@ def main(argv):
         r = np.hypot(X[:, 0], X[:, 1])
         layer = np.round((r - r.min()) / (r.max() - r.min()) * 2).astype(int)
         snn, lj, w = column_patterns(X, layer, live, bad, F, sigma, lnJ)
+        cracked = snap["fields"]["damage"][:, 0] > 0 if "damage" in snap["fields"] else np.zeros(len(X), bool)
+        mode, in_crack = kinematic_mode(X, layer, live, lnJ, cracked)
+        mc = np.abs(mode[in_crack])
+        kin = (f"{np.quantile(mc, 0.9):.4f} / {mc.max():.3f}, {int((mc > 0.01).sum())}, {int((mc > 0.03).sum())}"
+               f" of {len(mc)}" if len(mc) else "-")
         if len(snn):
             med = np.median(snn, axis=0) / 1e9
             ratio = np.median(snn[:, 1] / (0.5 * (snn[:, 0] + snn[:, 2])))
             cells = [out.name, f"{1e3 * t_ck:.3f}", f"{int(live.sum())}, {int(bad.sum())}",
                      f"{100 * exact[bad].mean():.0f} %", str(len(snn)),
                      f"{med[0]:+.2f} / {med[1]:+.2f} / {med[2]:+.2f}", f"{ratio:.2f}",
-                     f"{np.median(weighted_mean(snn, w)) / 1e9:+.3f}", f"{np.median(weighted_mean(lj, w)):+.4f}"]
+                     f"{np.median(weighted_mean(snn, w)) / 1e9:+.3f}", f"{np.median(weighted_mean(lj, w)):+.4f}", kin]
         else:
             cells = [out.name, f"{1e3 * t_ck:.3f}", f"{int(live.sum())}, {int(bad.sum())}",
-                     f"{100 * exact[bad].mean():.0f} %" if bad.any() else "-", "0", "-", "-", "-", "-"]
+                     f"{100 * exact[bad].mean():.0f} %" if bad.any() else "-", "0", "-", "-", "-", "-", kin]
         print("| " + " | ".join(cells) + " |" if md else "  ".join(cells))
 
 

@@ -8,7 +8,9 @@ the wrong normal shows. The column whose middle member is below the limit and th
 be left out; the others must come back with their σ_nn by layer exactly (to 100 Pa: the float32 positions turn
 N by ~6e-8 rad, which moves σ_nn by that times the 0.1 GPa shear), in the order inner, middle,
 outer whatever the particles' order, with ln J = ln det F and weights r; the weighted column mean of the mode
-pattern (1, −2, 1)-like must be what Σ r σ / Σ r gives by hand. The run-folder scripts' command line
+pattern (1, −2, 1)-like must be what Σ r σ / Σ r gives by hand. The ln J mode amplitude must be blind to
+a + b r (1e-12), equal (2/3)(g₁ − (g₀ + g₂)/2) for equal weights and spacing, and come back per column as built.
+The run-folder scripts' command line
 (script_args.py): a folder without a checkpoint or history.csv, an unknown option, a bad number and no folder at
 all each exit 2 naming what is wrong.
 Usage: test_wall_mode.py"""
@@ -78,6 +80,30 @@ def main():
         by_hand = (r_by_layer * np.array([-0.2e9, 0.9e9, -0.6e9])).sum() / r_by_layer.sum()
         if abs(wall_mode.weighted_mean(snn, w)[k] - by_hand) > 100.0:
             fails.append(f"weighted column mean {wall_mode.weighted_mean(snn, w)[k]}, by hand {by_hand}")
+    # The ln J mode (mode_residual): blind to a + b r exactly, (2/3)(g_1 − (g_0 + g_2)/2) for equal weights and
+    # spacing by hand, and kinematic_mode finds each built-in amplitude in its column, members out of order.
+    rng = np.random.default_rng(7)
+    rr = 0.0196 + 0.0003 * np.arange(3) + 1e-6 * rng.standard_normal((50, 3))
+    lin = rng.standard_normal((50, 1)) + rng.standard_normal((50, 1)) * rr
+    if np.max(np.abs(wall_mode.mode_residual(lin, rr, rr))) > 1e-12:
+        fails.append(f"mode of a + b r: {np.max(np.abs(wall_mode.mode_residual(lin, rr, rr)))}")
+    g = rng.standard_normal((50, 3))
+    if np.max(np.abs(wall_mode.mode_residual(g + lin, rr, rr) - wall_mode.mode_residual(g, rr, rr))) > 1e-12:
+        fails.append("mode_residual changes when a + b r is added")
+    eq = wall_mode.mode_residual(g, np.tile(np.arange(3.0), (50, 1)), np.ones((50, 3)))
+    if np.max(np.abs(eq - (2 / 3) * (g[:, 1] - 0.5 * (g[:, 0] + g[:, 2])))) > 1e-12:
+        fails.append("equal weights: not (2/3)(g1 - (g0 + g2)/2)")
+    r_all = np.hypot(X[:, 0], X[:, 1])
+    amp = {k: 0.01 * (k + 1) for k in range(len(cols))}  # column k's built-in amplitude on its middle member
+    lnJ_k = np.array([1e-3 + 0.5 * r_all[i] + (amp[i // 3] if layer[i] == 1 else 0.0) for i in range(len(X))])
+    cracked = np.array([i // 3 == 1 for i in range(len(X))])
+    mode, in_crack = wall_mode.kinematic_mode(X, layer, live, lnJ_k, cracked)
+    ref = [(k, wall_mode.mode_residual(np.array([[0.0, amp[k], 0.0]]), r_all[3 * k:3 * k + 3][np.argsort(layer[3 * k:3 * k + 3])][None, :],
+                                       r_all[3 * k:3 * k + 3][np.argsort(layer[3 * k:3 * k + 3])][None, :])[0])
+           for k in range(len(cols)) if cols[k][3]]
+    if sorted(np.round(mode, 12)) != sorted(np.round([v for _, v in ref], 12)) or int(in_crack.sum()) != 1:
+        fails.append(f"kinematic_mode {mode} (cracked {in_crack}), want {[v for _, v in ref]}")
+
     # The command line of the run-folder scripts (script_args.py): bad input is exit 2 and names what is wrong.
     here = Path(__file__).resolve().parents[2] / "scripts" / "validation"
     with tempfile.TemporaryDirectory() as d:
