@@ -224,7 +224,9 @@ std::vector<KeySpec> build_schema() {
       "differences of J). A column is left alone once a link between two of its members is broken or a "
       "member is eroded or cut loose (or waiting to be). With material.mean_stress_limit set, the limit "
       "holds after the filter too. Needs material.model = \"thermo_viscoplastic\", particles.layers = 3 "
-      "and particles.jitter = 0. Counted as `solid.through_wall_filter`.",
+      "and particles.jitter = 0. Counted as `solid.through_wall_filter`. A diagnostic, not a cure: that "
+      "part is also the volumetric stiffness of the particle-scale motion that builds it, and without it "
+      "the motion grows three- to tenfold beside the cracks (docs/validation.md session 37).",
       [](Case& c, bool v) { c.meshfree.through_wall_filter = v; }));
   // [material]
   s.push_back(enumeration(
@@ -292,7 +294,8 @@ std::vector<KeySpec> build_schema() {
       "EFG kinematics dilate it by 3 % carries K (det F - 1) = 2 GPa that the metal, flowing at constant "
       "volume, cannot. Beyond the bound a particle's volume has no stiffness left; erosion "
       "(fracture.erosion_volume_ratio) still bounds it (docs/theory.md 4, docs/validation.md session 35). "
-      "Counted as `solid.mean_stress_limited`.",
+      "Counted as `solid.mean_stress_limited`. Beyond the bound the through-wall motion that builds that "
+      "stress meets no volumetric stiffness and grows (docs/validation.md session 37).",
       [](Case& c, double v) { c.material.mean_stress_limit_Pa = v; }));
   // [load]
   s.push_back(enumeration(
