@@ -294,8 +294,8 @@ std::vector<KeySpec> build_schema() {
       "EFG kinematics dilate it by 3 % carries K (det F - 1) = 2 GPa that the metal, flowing at constant "
       "volume, cannot. Beyond the bound a particle's volume has no stiffness left; erosion "
       "(fracture.erosion_volume_ratio) still bounds it (docs/theory.md 4, docs/validation.md session 35). "
-      "Counted as `solid.mean_stress_limited`. Beyond the bound the through-wall motion that builds that "
-      "stress meets no volumetric stiffness and grows (docs/validation.md session 37).",
+      "Counted as `solid.mean_stress_limited`. A diagnostic, not a cure: the through-wall motion that builds "
+      "that stress then grows beside the cracks (docs/validation.md session 37).",
       [](Case& c, double v) { c.material.mean_stress_limit_Pa = v; }));
   // [load]
   s.push_back(enumeration(
