@@ -63,20 +63,27 @@ def column_keys(X):
     return lt * (lz.max() + 1) + lz
 
 
+def complete_columns(X, layer, live):
+    """The member lists (inner, middle, outer) of the columns with three members, one per layer, all live."""
+    key = {}
+    for i, k in enumerate(column_keys(X)):
+        key.setdefault(k, []).append(i)
+    for members in key.values():
+        if len(members) != 3:
+            continue
+        members = sorted(members, key=lambda j: layer[j])
+        if [layer[j] for j in members] == [0, 1, 2] and all(live[j] for j in members):
+            yield members
+
+
 def column_patterns(X, layer, live, bad, F, sigma, lnJ):
     """Per complete column (3 live members) whose middle member is bad: (σ_nn inner, middle, outer), the
     members' ln J in the same order, and the members' weights r (a cell-centred layer's volume is ∝ r).
     X reference positions (n x 3), layer (n,) 0 inner .. 2 outer, F (n x 3 x 3), sigma Cauchy (n x 3 x 3)."""
     r = np.hypot(X[:, 0], X[:, 1])
-    key = {}
-    for i, k in enumerate(column_keys(X)):
-        key.setdefault(k, []).append(i)
     snn, lj, w = [], [], []
-    for members in key.values():
-        if len(members) != 3:
-            continue
-        members = sorted(members, key=lambda j: layer[j])
-        if [layer[j] for j in members] != [0, 1, 2] or not all(live[j] for j in members) or not bad[members[1]]:
+    for members in complete_columns(X, layer, live):
+        if not bad[members[1]]:
             continue
         row = []
         for j in members:
@@ -105,16 +112,8 @@ def kinematic_mode(X, layer, live, lnJ, cracked):
     is cracked. Where the mean stress follows ln J (the hypoelastic law), that stress holds this motion back;
     with the filter or the mean-stress limit nothing volumetric does."""
     r = np.hypot(X[:, 0], X[:, 1])
-    key = {}
-    for i, k in enumerate(column_keys(X)):
-        key.setdefault(k, []).append(i)
     rows, rr, cr = [], [], []
-    for members in key.values():
-        if len(members) != 3:
-            continue
-        members = sorted(members, key=lambda j: layer[j])
-        if [layer[j] for j in members] != [0, 1, 2] or not all(live[j] for j in members):
-            continue
+    for members in complete_columns(X, layer, live):
         rows.append([lnJ[j] for j in members])
         rr.append([r[j] for j in members])
         cr.append(any(cracked[j] for j in members))
