@@ -98,11 +98,14 @@ def main():
     lnJ_k = np.array([1e-3 + 0.5 * r_all[i] + (amp[i // 3] if layer[i] == 1 else 0.0) for i in range(len(X))])
     cracked = np.array([i // 3 == 1 for i in range(len(X))])
     mode, in_crack = wall_mode.kinematic_mode(X, layer, live, lnJ_k, cracked)
-    ref = [(k, wall_mode.mode_residual(np.array([[0.0, amp[k], 0.0]]), r_all[3 * k:3 * k + 3][np.argsort(layer[3 * k:3 * k + 3])][None, :],
-                                       r_all[3 * k:3 * k + 3][np.argsort(layer[3 * k:3 * k + 3])][None, :])[0])
-           for k in range(len(cols)) if cols[k][3]]
-    if sorted(np.round(mode, 12)) != sorted(np.round([v for _, v in ref], 12)) or int(in_crack.sum()) != 1:
-        fails.append(f"kinematic_mode {mode} (cracked {in_crack}), want {[v for _, v in ref]}")
+    ref = []
+    for k in range(len(cols)):
+        if not cols[k][3]:
+            continue
+        r_k = r_all[3 * k:3 * k + 3][np.argsort(layer[3 * k:3 * k + 3])][None, :]  # inner .. outer
+        ref.append(wall_mode.mode_residual(np.array([[0.0, amp[k], 0.0]]), r_k, r_k)[0])
+    if sorted(np.round(mode, 12)) != sorted(np.round(ref, 12)) or int(in_crack.sum()) != 1:
+        fails.append(f"kinematic_mode {mode} (cracked {in_crack}), want {ref}")
 
     # The command line of the run-folder scripts (script_args.py): bad input is exit 2 and names what is wrong.
     here = Path(__file__).resolve().parents[2] / "scripts" / "validation"
