@@ -5,6 +5,8 @@ BUILD  := build/$(PRESET)
 DETFRAC := $(BUILD)/apps/detfrac
 CASE ?= cases/chao_2in.toml
 OUT  ?= out/$(basename $(notdir $(CASE)))
+# A partial deck merged over CASE (detfrac run --with), e.g. WITH=cases/partial/release_set_140k.toml
+WITH ?=
 
 .PHONY: deps build run test test-asan chao clean docs
 
@@ -16,7 +18,7 @@ build: deps
 	@cmake --build --preset $(PRESET)
 
 run: build
-	@$(DETFRAC) run $(CASE) --out $(OUT)
+	@$(DETFRAC) run $(CASE) $(if $(WITH),--with $(WITH)) --out $(OUT)
 	@echo "results: $(abspath $(OUT))  (open particles.pvd in ParaView; pictures *.png)"
 
 # Unit tests in parallel, then the verification and regression tests two at a time on one OpenMP thread

@@ -31,13 +31,21 @@ int dispatch(int argc, char** argv) {
   std::string case_path;
   std::string out_dir;
   std::vector<std::string> sets;
+  std::vector<std::string> withs;
   int threads = 0;
+  const char* with_help =
+      "A partial deck (TOML) merged over the case, before --set; repeatable, later files win "
+      "(e.g. --with cases/partial/release_set_140k.toml)";
 
   auto* run = app.add_subcommand("run",
                                  "Run a case: writes resolved.toml, summary.json, history.csv, probes.csv, "
                                  "particles.pvd + VTU into the output folder");
   run->add_option("case", case_path, "Case deck (TOML)")->required();
   run->add_option("--out", out_dir, "Output folder (default: out/<case.name>)");
+  run->add_option("--with", withs, with_help)
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   run->add_option("--set", sets, "Override a deck key: key.path=value (TOML value, or a bare string)")
       ->take_all();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
@@ -49,6 +57,10 @@ int dispatch(int argc, char** argv) {
   auto* check = app.add_subcommand(
       "check", "Validate a case and print the resolved deck and derived figures; writes nothing");
   check->add_option("case", case_path, "Case deck (TOML)")->required();
+  check->add_option("--with", withs, with_help)
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   check->add_option("--set", sets, "Override a deck key: key.path=value")->take_all();
 
   std::int64_t bench_nodes = 140000;
@@ -68,6 +80,10 @@ int dispatch(int argc, char** argv) {
                          "material.csv and material.png");
   mat->add_option("case", case_path, "Case deck (TOML) with [material] and [path]")->required();
   mat->add_option("--out", out_dir, "Output folder (default: out/<case.name>_material)");
+  mat->add_option("--with", withs, with_help)
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   mat->add_option("--set", sets, "Override a deck key: key.path=value")->take_all();
 
   auto* doc = app.add_subcommand(
@@ -96,7 +112,8 @@ int dispatch(int argc, char** argv) {
   if (bench->parsed())
     return run::run_bench(bench_nodes, bench_layers, bench_steps, omp_get_max_threads(), std::cout);
 
-  auto loaded = deck::load_file(case_path, sets);
+  auto loaded =
+      deck::load_file(case_path, sets, std::vector<std::filesystem::path>(withs.begin(), withs.end()));
   if (mat->parsed())
     return run::run_material(loaded.value, loaded.resolved_toml,
                              out_dir.empty()

@@ -38,7 +38,34 @@ expect 2 "allowed" run "$src/cases/chao_2in.toml" --out keep --set 'tube.length=
 expect 2 "meshfree.through_wall_filter" run "$src/cases/chao_2in.toml" --out keep --set meshfree.through_wall_filter=true --set 'material.model="elastic"'
 expect 2 "particles.layers = 3" run "$src/cases/chao_2in.toml" --out keep --set meshfree.through_wall_filter=true --set particles.layers=4
 expect 2 "particles.jitter = 0" run "$src/cases/chao_2in.toml" --out keep --set meshfree.through_wall_filter=true --set particles.jitter=0.1
+# A partial deck (--with): a missing, malformed or mistyped one is refused like the deck itself.
+expect 2 "cannot read partial deck (--with) 'no_such.toml'" run "$src/cases/chao_2in.toml" --out keep --with no_such.toml
+printf '[time]\nsafty = 0.7\n' > typo_with.toml
+expect 2 "typo_with.toml:2: time.safty: unknown key; did you mean 'time.safety'" run "$src/cases/chao_2in.toml" --out keep --with typo_with.toml
 [ "$(cat keep/summary.json)" = "precious" ] && [ "$(ls keep)" = "summary.json" ] || { echo "FAIL: an invalid deck touched existing output"; fail=1; }
+rm -f typo_with.toml
+
+# The shipped partial deck of the long runs resolves to exactly the deck of the --set command that
+# docs/validation.md ("Session 28") gives for them, with the through-wall inertia of "Session 30".
+resolved_body() { sed -n '/^# Run it again/,/^\[provenance\]/p' out.txt; }
+expect 0 "nodes" check "$src/cases/chao_1in.toml" --with "$src/cases/partial/release_set_140k.toml"
+resolved_body > with.txt
+expect 0 "nodes" check "$src/cases/chao_1in.toml" --set particles.spacing='"1.58 mm"' --set load.venting='"coupled"' \
+  --set gas.solver='"finite_volume"' --set load.discharge_coefficient=0.3 --set tube.ends='"pinned"' \
+  --set fracture.energy='"24 kJ/m^2"' --set gas.initial_pressure='"150 kPa"' --set load.flap_release_distance='"40 mm"' \
+  --set time.end='"3.0 ms"' --set time.through_wall_inertia=3
+resolved_body > set.txt
+if [ ! -s with.txt ] || ! cmp -s with.txt set.txt; then
+  echo "FAIL: cases/partial/release_set_140k.toml does not resolve like the documented --set command"; diff with.txt set.txt | head; fail=1
+fi
+rm -f with.txt set.txt
+# --with repeats, on either side of the case; the later file wins.
+printf '[time]\nsafety = 0.5\n' > later.toml
+expect 0 "overlays = [ \"$src/cases/partial/release_set_140k.toml\", \"later.toml\" ]" \
+  check --with "$src/cases/partial/release_set_140k.toml" "$src/cases/chao_1in.toml" --with later.toml
+grep -qx 'safety = 0.5' out.txt && grep -q '^spacing = "1.58 mm"' out.txt ||
+  { echo "FAIL: two --with files did not both reach the resolved deck"; fail=1; }
+rm -f later.toml
 
 expect 0 "results in" run "$src/cases/chao_2in.toml" --out res --threads 1 "${small[@]}" \
   --set 'probe=[{name="h", z="30 mm", theta="90 deg", quantity="hoop_strain"}]'

@@ -1,8 +1,11 @@
 // test_deck.cpp — the strict case deck: defaults, units, every error class of issue 2 (exit 2 is the
-// InputError mapping, tested end to end in cli/test_cli.sh), --set overrides, resolved.toml round trip.
+// InputError mapping, tested end to end in cli/test_cli.sh), --set overrides, partial decks (--with),
+// resolved.toml round trip.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 
@@ -196,6 +199,95 @@ TEST(DeckSet, InlineProbeArray) {
   EXPECT_DOUBLE_EQ(c.probes[0].z_m, 0.03);
   EXPECT_NEAR(c.probes[0].theta_rad, std::numbers::pi / 2, 1e-15);
   EXPECT_EQ(c.probes[1].quantity, ProbeQuantity::radial_displacement);
+}
+
+namespace {
+
+// A deck file in a fresh temporary folder, removed with the fixture.
+struct DeckFiles {
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("detfrac_deck_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  DeckFiles() { std::filesystem::create_directories(dir); }
+  ~DeckFiles() { std::filesystem::remove_all(dir); }
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  }
+};
+
+std::string file_error(const std::filesystem::path& deck, const std::vector<std::filesystem::path>& overlays,
+                       const std::vector<std::string>& sets = {}) {
+  try {
+    deck::load_file(deck, sets, overlays);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// A partial deck merges table by table: its keys replace the case's, the case's other keys of the same table
+// stay, a later partial deck wins over an earlier one, and --set wins over all of them.
+TEST(DeckWith, MergesTableByTableLaterFilesAndSetWin) {
+  DeckFiles f;
+  const auto base =
+      f.write("base.toml",
+              "[tube]\nlength = \"0.3 m\"\nends = \"clamped\"\n[notch]\nz_center = \"150 mm\"\n"
+              "[[probe]]\nname = \"a\"\nz = \"30 mm\"\n[[probe]]\nname = \"b\"\nz = \"40 mm\"\n");
+  const auto one =
+      f.write("one.toml",
+              "[tube]\nends = \"pinned\"\n[particles]\nspacing = \"2 mm\"\n[time]\nsafety = 0.7\n"
+              "[[probe]]\nname = \"c\"\nz = \"50 mm\"\n");
+  const auto two = f.write("two.toml", "[particles]\nspacing = \"3 mm\"\n");
+  const auto loaded = deck::load_file(base, {"time.safety=0.6"}, {one, two});
+  const Case& c = loaded.value;
+  EXPECT_DOUBLE_EQ(c.tube.length_m, 0.3);          // the case's key beside the partial deck's
+  EXPECT_EQ(c.tube.ends, TubeEnds::pinned);        // the partial deck's
+  EXPECT_DOUBLE_EQ(c.particles.spacing_m, 0.003);  // the later partial deck's
+  EXPECT_DOUBLE_EQ(c.time.safety, 0.6);            // --set's
+  ASSERT_EQ(c.probes.size(), 1u);                  // an array replaces the case's whole array
+  EXPECT_EQ(c.probes[0].name, "c");
+  EXPECT_NE(loaded.resolved_toml.find("overlays = [ \"" + one.string() + "\", \"" + two.string() + "\" ]"),
+            std::string::npos)
+      << loaded.resolved_toml;
+  // The same case written out in full resolves to the same deck (provenance aside).
+  const auto full = f.write("full.toml",
+                            "[tube]\nlength = \"0.3 m\"\nends = \"pinned\"\n[notch]\nz_center = \"150 mm\"\n"
+                            "[particles]\nspacing = \"3 mm\"\n[time]\nsafety = 0.6\n"
+                            "[[probe]]\nname = \"c\"\nz = \"50 mm\"\n");
+  const auto body = [](const std::string& r) { return r.substr(0, r.find("[provenance]")); };
+  EXPECT_EQ(body(loaded.resolved_toml), body(deck::load_file(full).resolved_toml));
+  // resolved.toml with its overlays line runs again as it is.
+  EXPECT_DOUBLE_EQ(deck::load_text(loaded.resolved_toml, "resolved.toml").value.particles.spacing_m, 0.003);
+}
+
+// A bad key in a partial deck is reported at that file's line, not the case's; an unreadable or malformed
+// partial deck is named as such.
+TEST(DeckWith, ErrorsNameThePartialDeckAndItsLine) {
+  DeckFiles f;
+  const auto base = f.write("base.toml", "[tube]\nlength = \"0.3 m\"\n[notch]\nz_center = \"150 mm\"\n");
+  const auto typo = f.write("typo.toml", "# a comment\n[tube]\nends = \"pinned\"\nlenght = \"1 m\"\n");
+  std::string msg = file_error(base, {typo});
+  EXPECT_NE(msg.find(typo.string() + ":4: tube.lenght: unknown key; did you mean 'tube.length'"),
+            std::string::npos)
+      << msg;
+  const auto range = f.write("range.toml", "[particles]\nlayers = 1\n");
+  msg = file_error(base, {range});
+  EXPECT_NE(msg.find(range.string() + ":2: particles.layers"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("[2, 16]"), std::string::npos) << msg;
+  msg = file_error(base, {f.dir / "missing.toml"});
+  EXPECT_NE(msg.find("cannot read partial deck (--with)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("missing.toml"), std::string::npos) << msg;
+  const auto broken = f.write("broken.toml", "[tube\n");
+  msg = file_error(base, {broken});
+  EXPECT_NE(msg.find("invalid partial deck (--with) " + broken.string() + ":1"), std::string::npos) << msg;
+  // The case's own keys are still reported at the case's lines.
+  const auto bad_base = f.write("bad_base.toml", "[tube]\nlength = \"-1 m\"\n");
+  msg = file_error(bad_base, {range});
+  EXPECT_NE(msg.find(bad_base.string() + ":2: tube.length"), std::string::npos) << msg;
 }
 
 TEST(DeckResolved, RoundTripGivesTheSameCase) {

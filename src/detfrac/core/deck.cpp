@@ -643,6 +643,17 @@ std::vector<KeySpec> build_schema() {
     s.push_back(string(key, "", "Written by detfrac into resolved.toml; ignored on input.",
                        [](Case&, const std::string&) {}));
   }
+  {
+    KeySpec k;
+    k.path = "provenance.overlays";
+    k.kind = Kind::string_list;
+    k.default_literal = "[]";
+    k.doc =
+        "Written by detfrac into resolved.toml: the partial decks (`--with`) merged over the case, in "
+        "order; ignored on input (resolved.toml already holds their keys).";
+    k.apply = [](Case&, const Value&) {};
+    s.push_back(std::move(k));
+  }
   return s;
 }
 
@@ -740,9 +751,11 @@ class Validator {
   Origin origin_of(const toml::node& n, const std::string& path) const {
     auto it = overridden_.find(path);
     if (it != overridden_.end()) return {source_ + " (--set)"};
+    // A key merged in from a partial deck (--with) carries that file's name in its source region.
     const auto& src = n.source();
-    if (src.begin.line > 0) return {fmt::format("{}:{}", source_, src.begin.line)};
-    return {source_};
+    const std::string& file = src.path && !src.path->empty() ? *src.path : source_;
+    if (src.begin.line > 0) return {fmt::format("{}:{}", file, src.begin.line)};
+    return {file};
   }
 
   void mark_override(const std::string& path) { overridden_.insert(path); }
@@ -921,6 +934,19 @@ void apply_override(toml::table& root, const std::vector<std::string>& segments,
   v->visit([&](auto&& node) { t->insert_or_assign(segments.back(), std::move(node)); });
 }
 
+// Merges a partial deck into the deck: tables key by key, at any depth; any other value, arrays ([[probe]])
+// included, replaces the deck's. The nodes are moved, so they keep their file and line for the messages.
+void merge_overlay(toml::table& root, toml::table& overlay) {
+  for (auto&& [key, node] : overlay) {
+    toml::node* mine = root.get(key);
+    if (mine && mine->is_table() && node.is_table()) {
+      merge_overlay(*mine->as_table(), *node.as_table());
+      continue;
+    }
+    node.visit([&](auto&& n) { root.insert_or_assign(key, std::move(n)); });
+  }
+}
+
 std::string literal_of(const toml::node& n) {
   toml::table t;
   n.visit([&](auto&& node) { t.insert_or_assign("v", node); });
@@ -1054,7 +1080,8 @@ void cross_check(Case& c, Validator& v, const std::map<std::string, Origin>& whe
   }
 }
 
-Loaded load_table(toml::table root, const std::string& source, const std::vector<std::string>& overrides) {
+Loaded load_table(toml::table root, const std::string& source, const std::vector<std::string>& overrides,
+                  const std::vector<std::string>& overlay_names) {
   Validator v(source);
   for (const auto& o : overrides) {
     auto [segments, holder] = parse_override(o);
@@ -1221,6 +1248,11 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
   }
   out << "\n[provenance]\nversion = \"" << version() << "\"\ngit_hash = \"" << git_hash()
       << "\"\nsource = " << literal_of(toml::value<std::string>(source)) << "\n";
+  if (!overlay_names.empty()) {
+    std::vector<std::string> names;  // on one line, however long (toml++ would wrap a long array)
+    for (const auto& n : overlay_names) names.push_back(literal_of(toml::value<std::string>(n)));
+    out << "overlays = [ " << join(names, ", ") << " ]\n";
+  }
   return Loaded{std::move(c), out.str()};
 }
 
@@ -1264,25 +1296,43 @@ std::optional<std::string> did_you_mean(std::string_view word, const std::vector
   return best;
 }
 
-Loaded load_text(std::string_view toml_text, const std::string& source_name,
-                 const std::vector<std::string>& overrides) {
-  toml::table root;
+namespace {
+
+toml::table parse_deck(std::string_view toml_text, const std::string& source_name, const char* what) {
   try {
-    root = toml::parse(toml_text, source_name);
+    return toml::parse(toml_text, source_name);
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("invalid case deck {}:{}:{}: {}", source_name, e.source().begin.line,
+    throw InputError(fmt::format("invalid {} {}:{}:{}: {}", what, source_name, e.source().begin.line,
                                  e.source().begin.column, std::string(e.description())));
   }
-  return load_table(std::move(root), source_name, overrides);
 }
 
-Loaded load_file(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+std::string read_deck(const std::filesystem::path& file, const char* what) {
   std::ifstream in(file, std::ios::binary);
   if (!in)
-    throw InputError(fmt::format("cannot read case deck '{}': no such file or not readable", file.string()));
+    throw InputError(fmt::format("cannot read {} '{}': no such file or not readable", what, file.string()));
   std::stringstream ss;
   ss << in.rdbuf();
-  return load_text(ss.str(), file.string(), overrides);
+  return ss.str();
+}
+
+}  // namespace
+
+Loaded load_text(std::string_view toml_text, const std::string& source_name,
+                 const std::vector<std::string>& overrides) {
+  return load_table(parse_deck(toml_text, source_name, "case deck"), source_name, overrides, {});
+}
+
+Loaded load_file(const std::filesystem::path& file, const std::vector<std::string>& overrides,
+                 const std::vector<std::filesystem::path>& overlays) {
+  toml::table root = parse_deck(read_deck(file, "case deck"), file.string(), "case deck");
+  std::vector<std::string> names;
+  for (const auto& o : overlays) {
+    toml::table part = parse_deck(read_deck(o, "partial deck (--with)"), o.string(), "partial deck (--with)");
+    merge_overlay(root, part);
+    names.push_back(o.string());
+  }
+  return load_table(std::move(root), file.string(), overrides, names);
 }
 
 std::string markdown_reference() {
@@ -1334,7 +1384,7 @@ std::string markdown_reference() {
       case Kind::string:
         return "any";
       case Kind::string_list:
-        return "any of `" + join(k.choices, "`, `") + "`";
+        return k.choices.empty() ? "any" : "any of `" + join(k.choices, "`, `") + "`";
     }
     return "";
   };

@@ -47,9 +47,12 @@ struct Loaded {
   std::string resolved_toml;  // every key, defaults included, plus [provenance]
 };
 
-// Reads and validates a deck file with `--set key.path=value` overrides applied on top.
-// Throws InputError listing every problem found (file, line, key path, allowed values).
-Loaded load_file(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+// Reads and validates a deck file. The partial decks `overlays` (`--with FILE`) are merged over it in order,
+// table by table (a value or array in a later file replaces the earlier one), then the `--set key.path=value`
+// overrides are applied on top. Throws InputError listing every problem found (file, line, key path, allowed
+// values); a key from a partial deck is reported at that file's line.
+Loaded load_file(const std::filesystem::path& file, const std::vector<std::string>& overrides = {},
+                 const std::vector<std::filesystem::path>& overlays = {});
 // Same, from text; `source_name` is what messages call the deck.
 Loaded load_text(std::string_view toml_text, const std::string& source_name,
                  const std::vector<std::string>& overrides = {});
