@@ -8,12 +8,17 @@
 //    is dropped as open;
 //  * the work booked per tie is the area under its force–opening path: ½ (1 − D) |R| q_u given back when it
 //    shuts (returned_J), the softening's |R| q_c (D − D²/2) absorbed when it opens, and a tie whose unloading
-//    branch is longer than 2 q_c gives back more than its G_c A and is reported as a source once.
+//    branch is longer than 2 q_c gives back more than its G_c A and is reported as a source once;
+//  * the bounded unloading (fracture.cohesive_unloading = "bounded"): the same forces as long as the tie's
+//  net
+//    work stays non-negative, then none, so a tie never gives back more than it took but the half step of
+//    the force already applied; it loads again when its faces part, and a restart continues it exactly.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
+#include "detfrac/core/state_archive.hpp"
 #include "detfrac/fracture/cohesive.hpp"
 
 using namespace detfrac;
@@ -169,4 +174,103 @@ TEST(Cohesive, ATieWhoseBranchGivesBackMoreThanItsFractureEnergyIsReportedOnce) 
   EXPECT_EQ(s[0], 0u);
   sweep(z, t, -1.5 * qc, -2.0 * qc, 50);
   EXPECT_EQ(z.take_sources().size(), 0u) << "reported once";
+}
+
+TEST(Cohesive, ABoundedTieShutFromFullForceGivesBackOnlyTheHalfStepAlreadyApplied) {
+  CohesiveZones z(kG, true);
+  z.insert(box_tie());
+  const auto& t = z.ties().front();
+  const double nR = t.norm_N, qu = t.q_unload_m;
+  // The first call after insertion: the leapfrog has applied the full force R over the step to q = −q_u/1000,
+  // booked as ½ (1 + s) |R| Δq < 0, so the tie is held at no force; the step's booked work is then ½ |R| Δq.
+  const auto first = apply_tie(z, moved(t, -qu / 1000));
+  for (const auto& f : first.f) EXPECT_EQ(f.norm(), 0.0);
+  EXPECT_TRUE(t.held);
+  sweep(z, t, -qu / 1000, -1.5 * qu, 1499);
+  EXPECT_FALSE(t.open);
+  EXPECT_NEAR(z.returned_J(), 0.5 * nR * qu / 1000, 1e-12 * nR * qu)
+      << "against ½ |R| q_u on the branch (ATieShutFromFullForce…)";
+  EXPECT_NEAR(t.work_J, -0.5 * nR * qu / 1000, 1e-12 * nR * qu);
+}
+
+namespace {
+
+// A tie whose unloading branch, from D = 0.1, holds ½ 0.9 |R| 3 q_c = 1.35 |R| q_c, more than the
+// |R| q_c (0.1 − 0.005) its softening absorbed.
+CohesiveTie long_branch_tie() {
+  auto tie = box_tie();
+  tie.q_stable_m = 3 * 2 * kG * tie.area_m2 / (std::sqrt(8.0) * 100.0);
+  return tie;
+}
+
+}  // namespace
+
+TEST(Cohesive, ABoundedTieFollowsTheBranchWhileItsWorkLastsThenCarriesNothingAndLoadsAgain) {
+  CohesiveZones bounded(kG, true), branch(kG);
+  bounded.insert(long_branch_tie());
+  branch.insert(long_branch_tie());
+  const auto& t = bounded.ties().front();
+  const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.1;
+  ASSERT_NEAR(qu, 3 * qc, 1e-15);
+  const int n = 4000;
+  const double dq = (D * qc - (D * qc - qu)) / n;
+  sweep(bounded, t, 0.0, D * qc, 1000);
+  sweep(branch, branch.ties().front(), 0.0, D * qc, 1000);
+  const double absorbed = nR * qc * (D - 0.5 * D * D);
+  ASSERT_NEAR(t.work_J, absorbed, 1e-6 * absorbed);
+  // Shut along the branch: the forces are the branch's until the net work would fall below zero.
+  int held_from = -1;
+  for (int k = 1; k <= n; ++k) {
+    const auto x = moved(t, D * qc - dq * k);
+    const auto a = apply_tie(bounded, x), b = apply_tie(branch, x);
+    if (t.held) {
+      if (held_from < 0) held_from = k;
+      for (const auto& f : a.f) EXPECT_EQ(f.norm(), 0.0) << "step " << k;
+    } else {
+      ASSERT_LT(held_from, 0) << "held once, held until the faces part again";
+      for (std::size_t i = 0; i < a.f.size(); ++i) EXPECT_EQ((a.f[i] - b.f[i]).norm(), 0.0) << "step " << k;
+    }
+  }
+  ASSERT_GT(held_from, 0);
+  // The branch's force falls as s = (1 − D)(1 − x), x = j/n at step j, so it has given back
+  // (1 − D) |R| q_u (x − x²/2); that reaches the 0.095 |R| q_c absorbed at x = 1 − √(1 − 2 · 0.095/2.7),
+  // step 143.2 of the 4000: the tie is held from the step after.
+  EXPECT_NEAR(held_from, n * (1 - std::sqrt(1 - 2 * absorbed / ((1 - D) * nR * qu))), 1);
+  const double half_step = 0.5 * (1 - D) * nR * dq;
+  EXPECT_GT(t.work_J, -half_step) << "gave back what it took, and at most the half step already applied";
+  EXPECT_LT(t.work_J, 0.0 + 1e-12 * absorbed + half_step);
+  EXPECT_LT(branch.ties().front().work_J, -absorbed) << "the branch itself is a net source here";
+  // The faces part again: the tie loads on its branch, from the same q_max.
+  const double q_low = D * qc - qu;
+  const auto up = apply_tie(bounded, moved(t, q_low + 0.5 * qu));
+  EXPECT_FALSE(t.held);
+  for (std::size_t i = 0; i < up.f.size(); ++i)
+    EXPECT_NEAR((up.f[i] - 0.5 * (1 - D) * t.force_N[i]).norm(), 0.0, 1e-9 * 100) << "s = (1 − D) φ, φ = ½";
+}
+
+TEST(Cohesive, ABoundedTieHeldAtACheckpointContinuesExactlyAfterTheRestart) {
+  CohesiveZones z(kG, true);
+  z.insert(long_branch_tie());
+  const auto& t = z.ties().front();
+  const double qc = t.q_critical_m, qu = t.q_unload_m;
+  sweep(z, t, 0.0, 0.1 * qc, 100);
+  sweep(z, t, 0.1 * qc, 0.1 * qc - 0.5 * qu, 500);
+  ASSERT_TRUE(t.held);
+  StateArchive a;
+  z.save_state(a);
+  const std::vector<double> mass(8, 1e-6);
+  CohesiveZones r(kG, true);
+  r.restore_state(a, mass, 1e-8);
+  const double q_now = 0.1 * qc - 0.5 * qu;
+  r.resume_at(moved(t, q_now));
+  ASSERT_TRUE(r.ties().front().held);
+  // Down a little more (held on both), then up (both load again): the same forces and work to the last bit.
+  for (double q : {q_now - 0.01 * qu, q_now - 0.02 * qu, q_now + 0.1 * qu, q_now + 0.2 * qu}) {
+    const auto x = moved(t, q);
+    const auto fa = apply_tie(z, x), fb = apply_tie(r, x);
+    for (std::size_t i = 0; i < fa.f.size(); ++i) EXPECT_EQ((fa.f[i] - fb.f[i]).norm(), 0.0) << q;
+    EXPECT_EQ(z.ties().front().work_J, r.ties().front().work_J) << q;
+    EXPECT_EQ(z.ties().front().held, r.ties().front().held) << q;
+  }
+  EXPECT_FALSE(r.ties().front().held);
 }

@@ -22,6 +22,10 @@ enum class FractureStress { particle, through_thickness };
 // The stress a rebuilt (continuity-corrected) row gathers into nodal forces, F = F_kin Fc: P itself
 // (kinematic; the forces then do P : dF_kin, not the material's P : dF) or P Fcᵀ, work-conjugate to F_kin.
 enum class CorrectedForces { kinematic, conjugate };
+// A cohesive tie's unloading (fracture/cohesive.hpp): the elastic branch of length q_u from the force the
+// tie starts at (branch), or that branch held at no force while following it would make the tie's net
+// work negative (bounded: a tie never gives back more than it took).
+enum class CohesiveUnloading { branch, bounded };
 // What a particle's stiffness-to-mass bound is held to by the selective mass scaling (Solid::scale_masses).
 enum class MassScalingBound { own, step };
 enum class GasSolver { particles, finite_volume };
@@ -132,6 +136,7 @@ struct Case {
     std::int64_t threshold_seed;
     double energy_J_m2;  // G_c of the cohesive law; 0: links break at once (the paper)
     CorrectedForces corrected_forces;
+    CohesiveUnloading cohesive_unloading;
     // Erosion: a particle whose material has certainly failed carries no stress and is cut loose (Solid).
     bool erosion;
     double erosion_plastic_strain, erosion_volume_ratio, erosion_temperature_K;

@@ -487,6 +487,17 @@ std::vector<KeySpec> build_schema() {
       "work P : dF_kin while the material stores or dissipates P : dF; the difference is an energy source "
       "(`stress_work_J` against `internal_work_J` in history.csv: 348 J by 0.59 ms on the 3 in at 70k).",
       [](Case& c, int v) { c.fracture.corrected_forces = static_cast<CorrectedForces>(v); }));
+  s.push_back(enumeration(
+      "fracture.cohesive_unloading", {"branch", "bounded"}, "branch",
+      "How a cohesive tie (fracture.energy > 0) unloads when its faces close. branch: elastic, from the "
+      "force "
+      "the tie starts at down to zero over the unloading length q_u, which the step's stability sets; a tie "
+      "that closes soon after insertion gives back up to half its force times q_u, energy no physical state "
+      "held (docs/theory.md §6b; 20 J from two ties of one 140k run). bounded: the same branch, but a tie "
+      "carries no force in a step where following the branch would make its net work negative, so it never "
+      "gives back more than it took (within the half step of force already applied). Reported per run as "
+      "`fracture.cohesive.returned_J`.",
+      [](Case& c, int v) { c.fracture.cohesive_unloading = static_cast<CohesiveUnloading>(v); }));
   s.push_back(boolean(
       "fracture.erosion", "true",
       "Erode a particle whose material has certainly failed (any of the three limits below): it carries no "

@@ -37,7 +37,13 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     // (interpenetrated, or torn out of its plane), where the tie carries nothing, by the law's own length
     // scale. It is dropped as open (no force to release: φ = 0 here), and will not reload.
     const bool drops = !opens && q < t.q_max_m - qu - t.q_critical_m;
-    const double scale = opens || drops ? 0.0 : (1 - D) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+    double scale = opens || drops ? 0.0 : (1 - D) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+    // Bounded: the branch from the starting force stores nothing physical, so the tie may give back only
+    // what it took. The trapezoid is what the leapfrog books for this call (book_work); holding the force at
+    // zero leaves only the half step of the force already applied.
+    t.held = bounded_ && scale > 0 && t.prev_known &&
+             t.work_J + 0.5 * (t.scale_prev + scale) * t.norm_N * (q - t.q_prev_m) < 0;
+    if (t.held) scale = 0;
     book_work(t, q, scale);
     if (opens || drops) {
       t.open = true;
@@ -67,7 +73,8 @@ void CohesiveZones::resume_at(const std::vector<Eigen::Vector3d>& x) {
     auto& t = ties_[k];
     const double q = opening_m(t, x), qu = t.q_unload_m;
     t.q_prev_m = q;
-    t.scale_prev = (1 - t.q_max_m / t.q_critical_m) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+    t.scale_prev =
+        t.held ? 0.0 : (1 - t.q_max_m / t.q_critical_m) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
     t.prev_known = true;
   }
 }
@@ -135,7 +142,7 @@ void CohesiveZones::save_state(StateArchive& a) const {
   std::vector<std::int64_t> reported;
   for (const auto& t : ties_) {
     work.push_back(t.work_J);
-    reported.push_back(t.source_reported ? 1 : 0);
+    reported.push_back((t.source_reported ? 1 : 0) + (t.held ? 2 : 0));  // bit 1: held at its last call
   }
   a.put("cohesive.tie_work_J", std::move(work));
   a.put("cohesive.tie_source_reported", std::move(reported));
@@ -204,7 +211,8 @@ void CohesiveZones::restore_state(const StateArchive& a, const std::vector<doubl
     ties_[d].prev_known = false;
     if (has_work) {
       ties_[d].work_J = (*work)[d];
-      ties_[d].source_reported = (*reported)[d] != 0;
+      ties_[d].source_reported = ((*reported)[d] & 1) != 0;
+      ties_[d].held = ((*reported)[d] & 2) != 0;
     }
   }
   returned_J_ = a.has("cohesive.returned_J") ? a.get_scalar("cohesive.returned_J") : 0.0;

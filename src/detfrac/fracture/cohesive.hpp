@@ -61,8 +61,10 @@ struct CohesiveTie {
   // f = s R and R · du = |R| dq. A physical tie's net work is never negative (it dissipates or stores).
   double work_J = 0;
   double q_prev_m = 0, scale_prev = 1;  // q and s at the last call (at insertion: q = 0 at full force)
-  bool prev_known = true;               // false after restore_state until resume_at
-  bool source_reported = false;         // its net work fell below −G_c A (see CohesiveZones::take_sources)
+  // Bounded unloading: the last call held the force at zero, since the branch would have made work_J < 0.
+  bool held = false;
+  bool prev_known = true;        // false after restore_state until resume_at
+  bool source_reported = false;  // its net work fell below −G_c A (see CohesiveZones::take_sources)
 };
 
 class CohesiveZones {
@@ -70,7 +72,12 @@ class CohesiveZones {
   static constexpr double kUnloadFraction = 0.1;
   static constexpr double kTieOmegaDt = 0.5;  // the material's own ω Δt is up to 2 time.safety = 1.6
 
-  explicit CohesiveZones(double energy_J_m2) : energy_J_m2_(energy_J_m2) {}
+  // bounded: a tie carries no force in a call where following its unloading branch would make its net work
+  // negative (CohesiveUnloading::bounded). What a tie can still give back is then the half step of the
+  // force the leapfrog has already applied, ½ s_prev |R| |Δq|, in the call where it is first held.
+  explicit CohesiveZones(double energy_J_m2, bool bounded = false)
+      : energy_J_m2_(energy_J_m2), bounded_(bounded) {}
+  bool bounded() const { return bounded_; }
   double energy_J_m2() const { return energy_J_m2_; }
 
   // A tie for one crack disc. Forces of (nearly) zero norm make no tie.
@@ -112,6 +119,7 @@ class CohesiveZones {
 
  private:
   double energy_J_m2_;
+  bool bounded_ = false;
   std::vector<CohesiveTie> ties_;
   std::vector<std::size_t> active_;  // ties not yet open
   std::size_t opened_ = 0, dropped_ = 0;
