@@ -59,12 +59,12 @@ if [ ! -s with.txt ] || ! cmp -s with.txt set.txt; then
   echo "FAIL: cases/partial/release_set_140k.toml does not resolve like the documented --set command"; diff with.txt set.txt | head; fail=1
 fi
 rm -f with.txt set.txt
-# --with repeats, on either side of the case; the later file wins.
-printf '[time]\nsafety = 0.5\n' > later.toml
+# --with repeats, on either side of the case; the later file wins (and keeps this check at 34.6k particles).
+printf '[time]\nsafety = 0.5\n[particles]\nspacing = "3.16 mm"\n' > later.toml
 expect 0 "overlays = [ \"$src/cases/partial/release_set_140k.toml\", \"later.toml\" ]" \
   check --with "$src/cases/partial/release_set_140k.toml" "$src/cases/chao_1in.toml" --with later.toml
-grep -qx 'safety = 0.5' out.txt && grep -q '^spacing = "1.58 mm"' out.txt ||
-  { echo "FAIL: two --with files did not both reach the resolved deck"; fail=1; }
+grep -qx 'safety = 0.5' out.txt && grep -q '^spacing = "3.16 mm"' out.txt && grep -q '^ends = "pinned"' out.txt ||
+  { echo "FAIL: two --with files did not both reach the resolved deck, the later one winning"; fail=1; }
 rm -f later.toml
 
 expect 0 "results in" run "$src/cases/chao_2in.toml" --out res --threads 1 "${small[@]}" \
