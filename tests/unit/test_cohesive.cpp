@@ -12,9 +12,11 @@
 //  * the bounded unloading (fracture.cohesive_unloading = "bounded"): the same forces as long as the tie's
 //  net
 //    work stays non-negative, then none, so a tie never gives back more than it took but the half step of
-//    the force already applied; it loads again when its faces part, and a restart continues it exactly.
+//    the force already applied; only a call that gives back is held, so a new tie starts at its full force
+//    and a held tie loads again as soon as its faces part; a restart continues it exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -246,6 +248,44 @@ TEST(Cohesive, ABoundedTieFollowsTheBranchWhileItsWorkLastsThenCarriesNothingAnd
   EXPECT_FALSE(t.held);
   for (std::size_t i = 0; i < up.f.size(); ++i)
     EXPECT_NEAR((up.f[i] - 0.5 * (1 - D) * t.force_N[i]).norm(), 0.0, 1e-9 * 100) << "s = (1 − D) φ, φ = ½";
+}
+
+// Two ways a tie's net work sits a little below zero without the tie giving anything back in the call: the
+// insertion's pre-booked half-kick of closing faces (Solid books ½ Δt R · v½ into work_J before the first
+// call, at q = 0), and the half step a held call leaves. Neither call lowers the net work, so neither is
+// held: the new tie carries its full force, and a held tie whose faces part, however slowly, loads at once.
+TEST(Cohesive, ABoundedTieIsHeldOnlyInACallThatGivesBack) {
+  {
+    CohesiveZones z(kG, true);
+    auto tie = box_tie();
+    tie.work_J = -1e-9;  // faces closing during the insertion step
+    z.insert(tie);
+    const auto& t = z.ties().front();
+    const auto a = apply_tie(z, moved(t, 0.0));
+    EXPECT_FALSE(t.held);
+    for (std::size_t k = 0; k < a.f.size(); ++k) EXPECT_EQ((a.f[k] - t.force_N[k]).norm(), 0.0) << k;
+  }
+  // A new tie whose faces close in its first call: held, its net work the half step below zero.
+  CohesiveZones z(kG, true);
+  z.insert(box_tie());
+  const auto& t = z.ties().front();
+  const double qu = t.q_unload_m, q_shut = -0.01 * qu;
+  apply_tie(z, moved(t, q_shut));
+  ASSERT_TRUE(t.held);
+  ASSERT_NEAR(t.work_J, 0.5 * t.norm_N * q_shut, 1e-12 * t.norm_N * qu) << "the held call's half step";
+  // Part the faces at a twentieth of the closing speed: loaded from the first call, the work rising.
+  double w = t.work_J, q = q_shut;
+  for (int k = 1; k <= 40; ++k) {
+    q -= q_shut / 20;
+    const auto a = apply_tie(z, moved(t, q));
+    EXPECT_FALSE(t.held) << "call " << k;
+    const double s = std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0) * (1 - t.q_max_m / t.q_critical_m);
+    for (std::size_t i = 0; i < a.f.size(); ++i)
+      EXPECT_NEAR((a.f[i] - s * t.force_N[i]).norm(), 0.0, 1e-9 * 100) << "call " << k;
+    EXPECT_GT(t.work_J, w) << "call " << k;
+    w = t.work_J;
+  }
+  EXPECT_GT(t.work_J, 0.0) << "back past q = 0 it has taken more than the half step it gave";
 }
 
 TEST(Cohesive, ABoundedTieHeldAtACheckpointContinuesExactlyAfterTheRestart) {

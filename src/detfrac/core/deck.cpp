@@ -1222,8 +1222,9 @@ Loaded load_table(toml::table root, const std::string& source, const std::vector
 
   if (v.errors.empty()) cross_check(c, v, where);
   if (!v.errors.empty()) {
-    std::string msg = fmt::format("invalid case deck {} ({} problem{}):", source, v.errors.size(),
-                                  v.errors.size() == 1 ? "" : "s");
+    std::string msg = fmt::format("invalid case deck {}{} ({} problem{}):", source,
+                                  overlay_names.empty() ? "" : " with " + join(overlay_names, ", "),
+                                  v.errors.size(), v.errors.size() == 1 ? "" : "s");
     for (const auto& e : v.errors) msg += "\n  " + e;
     throw InputError(msg);
   }

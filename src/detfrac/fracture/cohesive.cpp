@@ -40,9 +40,16 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     double scale = opens || drops ? 0.0 : (1 - D) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
     // Bounded: the branch from the starting force stores nothing physical, so the tie may give back only
     // what it took. The trapezoid is what the leapfrog books for this call (book_work); holding the force at
-    // zero leaves only the half step of the force already applied.
-    t.held = bounded_ && scale > 0 && t.prev_known &&
-             t.work_J + 0.5 * (t.scale_prev + scale) * t.norm_N * (q - t.q_prev_m) < 0;
+    // zero leaves only the half step of the force already applied. Only a call that gives back (dw < 0) is
+    // held: one with dw >= 0 cannot lower the net work, and holding it would keep a tie whose net work is a
+    // little below zero (the half step, or the insertion's pre-booked half-kick of closing faces) at no force
+    // while its faces part, softening it to open with nothing carried.
+    if (bounded_ && scale > 0 && t.prev_known) {
+      const double dw = 0.5 * (t.scale_prev + scale) * t.norm_N * (q - t.q_prev_m);
+      t.held = dw < 0 && t.work_J + dw < 0;
+    } else {
+      t.held = false;
+    }
     if (t.held) scale = 0;
     book_work(t, q, scale);
     if (opens || drops) {
@@ -98,7 +105,8 @@ double CohesiveZones::branch_potential_J() const {
   double e = 0;
   for (auto k : active_) {
     const auto& t = ties_[k];
-    e += 0.5 * (1 - t.q_max_m / t.q_critical_m) * t.norm_N * t.q_unload_m;
+    const double branch = 0.5 * (1 - t.q_max_m / t.q_critical_m) * t.norm_N * t.q_unload_m;
+    e += bounded_ ? std::min(branch, std::max(t.work_J, 0.0)) : branch;
   }
   return e;
 }

@@ -99,7 +99,8 @@ class CohesiveZones {
   // gives back up to ½ (1 − D) |R| q_u that no physical state stored (the material keeps its own stress
   // through the rebuild): with q_u = q_stable > q_c that is more than the tie's whole G_c A.
   double returned_J() const { return returned_J_; }
-  // ½ (1 − D) |R| q_u summed over the live ties: what they could still give back that way.
+  // ½ (1 − D) |R| q_u summed over the live ties: what they could still give back that way (bounded: no more
+  // than each tie's net work so far).
   double branch_potential_J() const;
   // Ties whose net work has fallen below −G_c A since the last call, each reported once: net energy
   // sources, gave back more than they can ever dissipate (the caller warns, with where and when).
