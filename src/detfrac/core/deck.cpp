@@ -490,13 +490,12 @@ std::vector<KeySpec> build_schema() {
   s.push_back(enumeration(
       "fracture.cohesive_unloading", {"branch", "bounded"}, "branch",
       "How a cohesive tie (fracture.energy > 0) unloads when its faces close. branch: elastic, from the "
-      "force "
-      "the tie starts at down to zero over the unloading length q_u, which the step's stability sets; a tie "
-      "that closes soon after insertion gives back up to half its force times q_u, energy no physical state "
-      "held (docs/theory.md §6b; 20 J from two ties of one 140k run). bounded: the same branch, but a tie "
-      "carries no force in a step where following the branch would make its net work negative, so it never "
-      "gives back more than it took (within the half step of force already applied). Reported per run as "
-      "`fracture.cohesive.returned_J`.",
+      "force the tie starts at down to zero over the unloading length q_u, which the step's stability sets;"
+      " a tie that closes soon after insertion gives back up to half its force times q_u, energy no "
+      "physical state held (docs/theory.md §6b; 20 J from two ties of one 140k run). bounded: the same "
+      "branch, but a tie carries no force in a step where following the branch would make its net work "
+      "negative, so it never gives back more than it took (within the half step of force already applied). "
+      "Reported per run as `fracture.cohesive.returned_J`.",
       [](Case& c, int v) { c.fracture.cohesive_unloading = static_cast<CohesiveUnloading>(v); }));
   s.push_back(boolean(
       "fracture.erosion", "true",
