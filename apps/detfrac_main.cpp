@@ -36,16 +36,20 @@ int dispatch(int argc, char** argv) {
   const char* with_help =
       "A partial deck (TOML) merged over the case, before --set; repeatable, later files win "
       "(e.g. --with cases/partial/release_set_140k.toml)";
+  // One value per --with, so that the positional case after it is not taken as a second file.
+  const auto add_with = [&](CLI::App* sub) {
+    sub->add_option("--with", withs, with_help)
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  };
 
   auto* run = app.add_subcommand("run",
                                  "Run a case: writes resolved.toml, summary.json, history.csv, probes.csv, "
                                  "particles.pvd + VTU into the output folder");
   run->add_option("case", case_path, "Case deck (TOML)")->required();
   run->add_option("--out", out_dir, "Output folder (default: out/<case.name>)");
-  run->add_option("--with", withs, with_help)
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_with(run);
   run->add_option("--set", sets, "Override a deck key: key.path=value (TOML value, or a bare string)")
       ->take_all();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
@@ -57,10 +61,7 @@ int dispatch(int argc, char** argv) {
   auto* check = app.add_subcommand(
       "check", "Validate a case and print the resolved deck and derived figures; writes nothing");
   check->add_option("case", case_path, "Case deck (TOML)")->required();
-  check->add_option("--with", withs, with_help)
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_with(check);
   check->add_option("--set", sets, "Override a deck key: key.path=value")->take_all();
 
   std::int64_t bench_nodes = 140000;
@@ -80,10 +81,7 @@ int dispatch(int argc, char** argv) {
                          "material.csv and material.png");
   mat->add_option("case", case_path, "Case deck (TOML) with [material] and [path]")->required();
   mat->add_option("--out", out_dir, "Output folder (default: out/<case.name>_material)");
-  mat->add_option("--with", withs, with_help)
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_with(mat);
   mat->add_option("--set", sets, "Override a deck key: key.path=value")->take_all();
 
   auto* doc = app.add_subcommand(

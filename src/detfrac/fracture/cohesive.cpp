@@ -23,6 +23,11 @@ void CohesiveZones::insert(CohesiveTie tie) {
   ties_.push_back(std::move(tie));
 }
 
+double CohesiveZones::branch_scale(const CohesiveTie& t, double q) {
+  const double qu = t.q_unload_m;
+  return (1 - t.q_max_m / t.q_critical_m) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+}
+
 void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Vector3d>& f,
                                std::vector<std::pair<std::int64_t, std::int64_t>>& opened) {
   std::size_t keep = 0;
@@ -37,7 +42,7 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     // (interpenetrated, or torn out of its plane), where the tie carries nothing, by the law's own length
     // scale. It is dropped as open (no force to release: φ = 0 here), and will not reload.
     const bool drops = !opens && q < t.q_max_m - qu - t.q_critical_m;
-    double scale = opens || drops ? 0.0 : (1 - D) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+    double scale = opens || drops ? 0.0 : branch_scale(t, q);
     // Bounded: the branch from the starting force stores nothing physical, so the tie may give back only
     // what it took. The trapezoid is what the leapfrog books for this call (book_work); holding the force at
     // zero leaves only the half step of the force already applied. Only a call that gives back (dw < 0) is
@@ -78,10 +83,9 @@ double CohesiveZones::opening_m(const CohesiveTie& t, const std::vector<Eigen::V
 void CohesiveZones::resume_at(const std::vector<Eigen::Vector3d>& x) {
   for (auto k : active_) {
     auto& t = ties_[k];
-    const double q = opening_m(t, x), qu = t.q_unload_m;
+    const double q = opening_m(t, x);
     t.q_prev_m = q;
-    t.scale_prev =
-        t.held ? 0.0 : (1 - t.q_max_m / t.q_critical_m) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+    t.scale_prev = t.held ? 0.0 : branch_scale(t, q);
     t.prev_known = true;
   }
 }

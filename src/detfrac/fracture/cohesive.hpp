@@ -126,6 +126,8 @@ class CohesiveZones {
   std::size_t opened_ = 0, dropped_ = 0;
   // Adds the trapezoid work since the last call to the tie's and to returned_J_ (see CohesiveTie::work_J).
   void book_work(CohesiveTie& t, double q, double scale);
+  // s = (1 − D) φ(q) on the softening line and its unloading branch, D = q_max/q_c.
+  static double branch_scale(const CohesiveTie& t, double q);
   // q = Σ R_k · (x_k − x_0,k) / |R|.
   static double opening_m(const CohesiveTie& t, const std::vector<Eigen::Vector3d>& x);
   double returned_J_ = 0;
