@@ -10,10 +10,11 @@
 //    shuts (returned_J), the softening's |R| q_c (D − D²/2) absorbed when it opens, and a tie whose unloading
 //    branch is longer than 2 q_c gives back more than its G_c A and is reported as a source once;
 //  * the bounded unloading (fracture.cohesive_unloading = "bounded"): the same forces as long as the tie's
-//  net
-//    work stays non-negative, then none, so a tie never gives back more than it took but the half step of
-//    the force already applied; only a call that gives back is held, so a new tie starts at its full force
-//    and a held tie loads again as soon as its faces part; a restart continues it exactly.
+//    net work stays above the ½ |R| q_max its softening dissipated for good, then none, so a tie gives back
+//    no more than a linear tie unloading to the origin stores, ½ (1 − D) |R| q_max, but the half step of
+//    the force already applied; a branch shorter than q_max is physical and followed to its end; only a call
+//    that gives back is held, so a new tie starts at its full force and a held tie loads again as soon as
+//    its faces part; a restart continues it exactly.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -197,8 +198,8 @@ TEST(Cohesive, ABoundedTieShutFromFullForceGivesBackOnlyTheHalfStepAlreadyApplie
 
 namespace {
 
-// A tie whose unloading branch, from D = 0.1, holds ½ 0.9 |R| 3 q_c = 1.35 |R| q_c, more than the
-// |R| q_c (0.1 − 0.005) its softening absorbed.
+// A tie whose unloading branch, from D = 0.1, holds ½ 0.9 |R| 3 q_c = 1.35 |R| q_c, 30 times the
+// ½ (1 − D) |R| q_max = 0.045 |R| q_c a linear tie unloading to the origin from there stores.
 CohesiveTie long_branch_tie() {
   auto tie = box_tie();
   tie.q_stable_m = 3 * 2 * kG * tie.area_m2 / (std::sqrt(8.0) * 100.0);
@@ -220,7 +221,8 @@ TEST(Cohesive, ABoundedTieFollowsTheBranchWhileItsWorkLastsThenCarriesNothingAnd
   sweep(branch, branch.ties().front(), 0.0, D * qc, 1000);
   const double absorbed = nR * qc * (D - 0.5 * D * D);
   ASSERT_NEAR(t.work_J, absorbed, 1e-6 * absorbed);
-  // Shut along the branch: the forces are the branch's until the net work would fall below zero.
+  // Shut along the branch: the forces are the branch's until the net work would fall below the
+  // ½ |R| q_max = 0.05 |R| q_c the softening dissipated for good.
   int held_from = -1;
   for (int k = 1; k <= n; ++k) {
     const auto x = moved(t, D * qc - dq * k);
@@ -235,12 +237,15 @@ TEST(Cohesive, ABoundedTieFollowsTheBranchWhileItsWorkLastsThenCarriesNothingAnd
   }
   ASSERT_GT(held_from, 0);
   // The branch's force falls as s = (1 − D)(1 − x), x = j/n at step j, so it has given back
-  // (1 − D) |R| q_u (x − x²/2); that reaches the 0.095 |R| q_c absorbed at x = 1 − √(1 − 2 · 0.095/2.7),
-  // step 143.2 of the 4000: the tie is held from the step after.
-  EXPECT_NEAR(held_from, n * (1 - std::sqrt(1 - 2 * absorbed / ((1 - D) * nR * qu))), 1);
+  // (1 − D) |R| q_u (x − x²/2); that reaches the stored ½ D (1 − D) |R| q_c = 0.045 |R| q_c at
+  // x = 1 − √(1 − 2 · 0.045/2.7), step 67.2 of the 4000: the tie is held from the step after.
+  const double floor = 0.5 * nR * D * qc, stored = absorbed - floor;
+  ASSERT_NEAR(stored, 0.5 * D * (1 - D) * nR * qc, 1e-12 * absorbed);
+  EXPECT_NEAR(held_from, n * (1 - std::sqrt(1 - 2 * stored / ((1 - D) * nR * qu))), 1);
   const double half_step = 0.5 * (1 - D) * nR * dq;
-  EXPECT_GT(t.work_J, -half_step) << "gave back what it took, and at most the half step already applied";
-  EXPECT_LT(t.work_J, 0.0 + 1e-12 * absorbed + half_step);
+  EXPECT_GT(t.work_J, floor - half_step)
+      << "gave back what it stored, and at most the half step already applied";
+  EXPECT_LT(t.work_J, floor + 1e-12 * absorbed + half_step);
   EXPECT_LT(branch.ties().front().work_J, -absorbed) << "the branch itself is a net source here";
   // The faces part again: the tie loads on its branch, from the same q_max.
   const double q_low = D * qc - qu;
@@ -248,6 +253,34 @@ TEST(Cohesive, ABoundedTieFollowsTheBranchWhileItsWorkLastsThenCarriesNothingAnd
   EXPECT_FALSE(t.held);
   for (std::size_t i = 0; i < up.f.size(); ++i)
     EXPECT_NEAR((up.f[i] - 0.5 * (1 - D) * t.force_N[i]).norm(), 0.0, 1e-9 * 100) << "s = (1 − D) φ, φ = ½";
+}
+
+// A branch shorter than the opening (q_u = 0.1 q_c < q_max = 0.6 q_c) gives back ½ (1 − D) |R| q_u, less than
+// the ½ (1 − D) |R| q_max an unloading to the origin stores: a physical path, which the bounded law follows
+// force for force, past its foot too (where both carry nothing) down to just above the drop.
+TEST(Cohesive, ABoundedTieWhoseBranchIsShorterThanItsOpeningIsTheBranch) {
+  CohesiveZones bounded(kG, true), branch(kG);
+  bounded.insert(box_tie());
+  branch.insert(box_tie());
+  const auto& t = bounded.ties().front();
+  const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.6;
+  ASSERT_NEAR(qu, 0.1 * qc, 1e-15 * qc);
+  sweep(bounded, t, 0.0, D * qc, 1000);
+  sweep(branch, branch.ties().front(), 0.0, D * qc, 1000);
+  const double w_open = t.work_J, r_open = bounded.returned_J();
+  const int n = 2000;
+  const double q_end = D * qc - qu - 0.9 * qc;
+  for (int k = 1; k <= n; ++k) {
+    const auto x = moved(t, D * qc + (q_end - D * qc) * k / n);
+    const auto a = apply_tie(bounded, x), b = apply_tie(branch, x);
+    ASSERT_FALSE(t.held) << "step " << k;
+    for (std::size_t i = 0; i < a.f.size(); ++i) ASSERT_EQ((a.f[i] - b.f[i]).norm(), 0.0) << "step " << k;
+  }
+  EXPECT_FALSE(t.open);
+  const double given = bounded.returned_J() - r_open;
+  EXPECT_NEAR(given, 0.5 * (1 - D) * nR * qu, 1e-9 * nR * qu);
+  EXPECT_NEAR(t.work_J, w_open - given, 1e-12 * w_open);
+  EXPECT_GT(t.work_J, 0.5 * nR * D * qc) << "above the floor: the branch was never held";
 }
 
 // Two ways a tie's net work sits a little below zero without the tie giving anything back in the call: the

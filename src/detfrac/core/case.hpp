@@ -23,8 +23,8 @@ enum class FractureStress { particle, through_thickness };
 // (kinematic; the forces then do P : dF_kin, not the material's P : dF) or P Fcᵀ, work-conjugate to F_kin.
 enum class CorrectedForces { kinematic, conjugate };
 // A cohesive tie's unloading (fracture/cohesive.hpp): the elastic branch of length q_u from the force the
-// tie starts at (branch), or that branch held at no force while following it would make the tie's net
-// work negative (bounded: a tie never gives back more than it took).
+// tie starts at (branch), or that branch held at no force while following it would take the tie's net
+// work below the ½ |R| q_max it has dissipated (bounded: the second law's floor).
 enum class CohesiveUnloading { branch, bounded };
 // What a particle's stiffness-to-mass bound is held to by the selective mass scaling (Solid::scale_masses).
 enum class MassScalingBound { own, step };

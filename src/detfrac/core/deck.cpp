@@ -493,8 +493,10 @@ std::vector<KeySpec> build_schema() {
       "force the tie starts at down to zero over the unloading length q_u, which the step's stability sets;"
       " a tie that closes soon after insertion gives back up to half its force times q_u, energy no "
       "physical state held (docs/theory.md §6b; 20 J from two ties of one 140k run). bounded: the same "
-      "branch, but a tie carries no force in a step where following the branch would make its net work "
-      "negative, so it never gives back more than it took (within the half step of force already applied). "
+      "branch, but a tie carries no force in a step where following the branch would take its net work "
+      "below half its force times its largest opening, what a linear tie has dissipated for good, so it "
+      "gives back no more than a tie unloading to the origin stores (within the half step of force already "
+      "applied). "
       "Reported per run as `fracture.cohesive.returned_J`.",
       [](Case& c, int v) { c.fracture.cohesive_unloading = static_cast<CohesiveUnloading>(v); }));
   s.push_back(boolean(

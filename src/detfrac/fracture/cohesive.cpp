@@ -44,14 +44,17 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     const bool drops = !opens && q < t.q_max_m - qu - t.q_critical_m;
     double scale = opens || drops ? 0.0 : branch_scale(t, q);
     // Bounded: the branch from the starting force stores nothing physical, so the tie may give back only
-    // what it took. The trapezoid is what the leapfrog books for this call (book_work); holding the force at
-    // zero leaves only the half step of the force already applied. Only a call that gives back (dw < 0) is
-    // held: one with dw >= 0 cannot lower the net work, and holding it would keep a tie whose net work is a
-    // little below zero (the half step, or the insertion's pre-booked half-kick of closing faces) at no force
-    // while its faces part, softening it to open with nothing carried.
+    // what a physical interface at this q_max could still store. Softened to q_max, a linear tie has
+    // dissipated ½ |R| q_max for good (its work less the ½ (1 − D) |R| q_max an unloading to the origin
+    // returns), so its net work may not fall below that: the second law's floor. The trapezoid is what the
+    // leapfrog books for this call (book_work); holding the force at zero leaves only the half step of the
+    // force already applied. Only a call that gives back (dw < 0) is held: one with dw >= 0 cannot lower the
+    // net work, and holding it would keep a tie whose net work is a little below the floor (the half step,
+    // or the insertion's pre-booked half-kick of closing faces) at no force while its faces part, softening
+    // it to open with nothing carried.
     if (bounded_ && scale > 0 && t.prev_known) {
       const double dw = 0.5 * (t.scale_prev + scale) * t.norm_N * (q - t.q_prev_m);
-      t.held = dw < 0 && t.work_J + dw < 0;
+      t.held = dw < 0 && t.work_J + dw < dissipated_floor_J(t);
     } else {
       t.held = false;
     }
@@ -110,7 +113,7 @@ double CohesiveZones::branch_potential_J() const {
   for (auto k : active_) {
     const auto& t = ties_[k];
     const double branch = 0.5 * (1 - t.q_max_m / t.q_critical_m) * t.norm_N * t.q_unload_m;
-    e += bounded_ ? std::min(branch, std::max(t.work_J, 0.0)) : branch;
+    e += bounded_ ? std::min(branch, std::max(t.work_J - dissipated_floor_J(t), 0.0)) : branch;
   }
   return e;
 }

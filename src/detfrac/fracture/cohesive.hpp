@@ -58,10 +58,12 @@ struct CohesiveTie {
   bool dropped = false;  // opened by being shut past q_max − q_u − q_c, not by softening
   // The tie's own share of the booked work ∫ f_coh · du (history.csv cohesive_J): the trapezoid
   // ½ (s_prev + s) |R| (q − q_prev) per call, s = (1 − D) φ, which is exactly what the leapfrog books, since
-  // f = s R and R · du = |R| dq. A physical tie's net work is never negative (it dissipates or stores).
+  // f = s R and R · du = |R| dq. A physical tie's net work is never below what it has dissipated,
+  // ½ |R| q_max for the linear law unloading to the origin (see dissipated_floor_J).
   double work_J = 0;
   double q_prev_m = 0, scale_prev = 1;  // q and s at the last call (at insertion: q = 0 at full force)
-  // Bounded unloading: the last call held the force at zero, since the branch would have made work_J < 0.
+  // Bounded unloading: the last call held the force at zero, since the branch would have taken work_J
+  // below the floor ½ |R| q_max.
   bool held = false;
   bool prev_known = true;        // false after restore_state until resume_at
   bool source_reported = false;  // its net work fell below −G_c A (see CohesiveZones::take_sources)
@@ -72,9 +74,10 @@ class CohesiveZones {
   static constexpr double kUnloadFraction = 0.1;
   static constexpr double kTieOmegaDt = 0.5;  // the material's own ω Δt is up to 2 time.safety = 1.6
 
-  // bounded: a tie carries no force in a call where following its unloading branch would make its net work
-  // negative (CohesiveUnloading::bounded). What a tie can still give back is then the half step of the
-  // force the leapfrog has already applied, ½ s_prev |R| |Δq|, in the call where it is first held.
+  // bounded: a tie carries no force in a call where following its unloading branch would take its net work
+  // below ½ |R| q_max, what it has dissipated (CohesiveUnloading::bounded). So it gives back at most the
+  // ½ (1 − D) |R| q_max a physical tie unloading to the origin stores, and then the half step of the force
+  // the leapfrog has already applied, ½ s_prev |R| |Δq|, in the call where it is first held.
   explicit CohesiveZones(double energy_J_m2, bool bounded = false)
       : energy_J_m2_(energy_J_m2), bounded_(bounded) {}
   bool bounded() const { return bounded_; }
@@ -100,7 +103,7 @@ class CohesiveZones {
   // through the rebuild): with q_u = q_stable > q_c that is more than the tie's whole G_c A.
   double returned_J() const { return returned_J_; }
   // ½ (1 − D) |R| q_u summed over the live ties: what they could still give back that way (bounded: no more
-  // than each tie's net work so far).
+  // than each tie's net work above its floor ½ |R| q_max).
   double branch_potential_J() const;
   // Ties whose net work has fallen below −G_c A since the last call, each reported once: net energy
   // sources, gave back more than they can ever dissipate (the caller warns, with where and when).
@@ -128,6 +131,9 @@ class CohesiveZones {
   void book_work(CohesiveTie& t, double q, double scale);
   // s = (1 − D) φ(q) on the softening line and its unloading branch, D = q_max/q_c.
   static double branch_scale(const CohesiveTie& t, double q);
+  // ½ |R| q_max: what a linear tie softened to q_max has dissipated for good, whatever way it unloads; the
+  // bounded law's floor for the tie's net work.
+  static double dissipated_floor_J(const CohesiveTie& t) { return 0.5 * t.norm_N * t.q_max_m; }
   // q = Σ R_k · (x_k − x_0,k) / |R|.
   static double opening_m(const CohesiveTie& t, const std::vector<Eigen::Vector3d>& x);
   double returned_J_ = 0;
