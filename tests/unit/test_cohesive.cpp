@@ -255,21 +255,24 @@ TEST(Cohesive, ABoundedTieFollowsTheBranchWhileItsWorkLastsThenCarriesNothingAnd
     EXPECT_NEAR((up.f[i] - 0.5 * (1 - D) * t.force_N[i]).norm(), 0.0, 1e-9 * 100) << "s = (1 − D) φ, φ = ½";
 }
 
-// A branch shorter than the opening (q_u = 0.1 q_c < q_max = 0.6 q_c) gives back ½ (1 − D) |R| q_u, less than
-// the ½ (1 − D) |R| q_max an unloading to the origin stores: a physical path, which the bounded law follows
-// force for force, past its foot too (where both carry nothing) down to just above the drop.
+// A branch shorter than the opening (q_u = 0.55 q_c < q_max = 0.6 q_c) gives back ½ (1 − D) |R| q_u =
+// 0.11 |R| q_c, just less than the ½ (1 − D) |R| q_max = 0.12 |R| q_c an unloading to the origin stores: a
+// physical path, which the bounded law follows force for force, past its foot too (where both carry
+// nothing), ending 0.01 |R| q_c above its floor.
 TEST(Cohesive, ABoundedTieWhoseBranchIsShorterThanItsOpeningIsTheBranch) {
   CohesiveZones bounded(kG, true), branch(kG);
-  bounded.insert(box_tie());
-  branch.insert(box_tie());
+  auto tie = box_tie();
+  tie.q_stable_m = 0.55 * 2 * kG * tie.area_m2 / (std::sqrt(8.0) * 100.0);
+  bounded.insert(tie);
+  branch.insert(tie);
   const auto& t = bounded.ties().front();
   const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.6;
-  ASSERT_NEAR(qu, 0.1 * qc, 1e-15 * qc);
+  ASSERT_NEAR(qu, 0.55 * qc, 1e-15 * qc);
   sweep(bounded, t, 0.0, D * qc, 1000);
   sweep(branch, branch.ties().front(), 0.0, D * qc, 1000);
   const double w_open = t.work_J, r_open = bounded.returned_J();
   const int n = 2000;
-  const double q_end = D * qc - qu - 0.9 * qc;
+  const double q_end = D * qc - 2 * qu;  // the branch's foot at step 1000; the drop is at q_max − q_u − q_c
   for (int k = 1; k <= n; ++k) {
     const auto x = moved(t, D * qc + (q_end - D * qc) * k / n);
     const auto a = apply_tie(bounded, x), b = apply_tie(branch, x);
@@ -280,7 +283,7 @@ TEST(Cohesive, ABoundedTieWhoseBranchIsShorterThanItsOpeningIsTheBranch) {
   const double given = bounded.returned_J() - r_open;
   EXPECT_NEAR(given, 0.5 * (1 - D) * nR * qu, 1e-9 * nR * qu);
   EXPECT_NEAR(t.work_J, w_open - given, 1e-12 * w_open);
-  EXPECT_GT(t.work_J, 0.5 * nR * D * qc) << "above the floor: the branch was never held";
+  EXPECT_NEAR(t.work_J - 0.5 * nR * D * qc, 0.01 * nR * qc, 1e-9 * nR * qc) << "0.01 |R| q_c above the floor";
 }
 
 // Two ways a tie's net work sits a little below zero without the tie giving anything back in the call: the
@@ -346,4 +349,26 @@ TEST(Cohesive, ABoundedTieHeldAtACheckpointContinuesExactlyAfterTheRestart) {
     EXPECT_EQ(z.ties().front().held, r.ties().front().held) << q;
   }
   EXPECT_FALSE(r.ties().front().held);
+}
+
+// A checkpoint from before session 34 has no work per tie. Restored, a tie takes the softening's work
+// |R| q_c (D − D²/2) as if it had given nothing back (the least it can have booked at that q_max on a
+// branch-free path), not zero, which would leave it below the bounded floor ½ |R| q_max and hold it at once.
+TEST(Cohesive, ATieFromACheckpointWithoutItsWorkTakesTheSofteningsWork) {
+  CohesiveZones z(kG, true);
+  z.insert(box_tie());
+  const auto& t = z.ties().front();
+  const double nR = t.norm_N, qc = t.q_critical_m, D = 0.3;
+  sweep(z, t, 0.0, D * qc, 300);
+  StateArchive a;
+  z.save_state(a);
+  a.erase("cohesive.tie_work_J");
+  a.erase("cohesive.tie_source_reported");
+  const std::vector<double> mass(8, 1e-6);
+  CohesiveZones r(kG, true);
+  r.restore_state(a, mass, 1e-8);
+  EXPECT_NEAR(r.ties().front().work_J, nR * qc * (D - 0.5 * D * D), 1e-12 * nR * qc);
+  r.resume_at(moved(t, D * qc));
+  apply_tie(r, moved(t, D * qc - 0.001 * t.q_unload_m));
+  EXPECT_FALSE(r.ties().front().held) << "a short closing on the branch is well above the floor";
 }

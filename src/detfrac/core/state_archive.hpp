@@ -59,6 +59,8 @@ class StateArchive {
   }
 
   bool has(const std::string& name) const { return entries_.count(name) != 0; }
+  // Drops an entry (no-op if absent): how a test makes a checkpoint of an older layout.
+  void erase(const std::string& name) { entries_.erase(name); }
   std::size_t columns(const std::string& name) const { return entry(name).cols; }
   // Throws std::runtime_error naming the entry when it is missing, of another type, or (with rows given)
   // of another shape.

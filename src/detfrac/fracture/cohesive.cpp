@@ -218,12 +218,18 @@ void CohesiveZones::restore_state(const StateArchive& a, const std::vector<doubl
   }
   opened_ = static_cast<std::size_t>(a.get_int("cohesive.opened"));
   // The tie's q and s at its last call are those of the restored positions: resume_at sets them. Checkpoints
-  // before session 34 lack the work per tie: it counts from the restart on.
+  // before session 34 lack the work per tie: it is taken as the softening's, |R| q_c (D − D²/2), as if the
+  // tie had given nothing back yet, so that the bounded law's floor ½ |R| q_max does not hold a tie whose
+  // booked work would otherwise restart at zero.
   const bool has_work = a.has("cohesive.tie_work_J");
   const auto* work = has_work ? &a.get<double>("cohesive.tie_work_J", 1, T) : nullptr;
   const auto* reported = has_work ? &a.get<std::int64_t>("cohesive.tie_source_reported", 1, T) : nullptr;
   for (std::size_t d = 0; d < T; ++d) {
     ties_[d].prev_known = false;
+    if (!has_work && ties_[d].q_critical_m > 0) {
+      const double D = std::min(1.0, ties_[d].q_max_m / ties_[d].q_critical_m);
+      ties_[d].work_J = ties_[d].norm_N * ties_[d].q_critical_m * (D - 0.5 * D * D);
+    }
     if (has_work) {
       ties_[d].work_J = (*work)[d];
       ties_[d].source_reported = ((*reported)[d] & 1) != 0;
