@@ -247,12 +247,17 @@ TEST(Cohesive, ABoundedTieFollowsTheBranchWhileItsWorkLastsThenCarriesNothingAnd
       << "gave back what it stored, and at most the half step already applied";
   EXPECT_LT(t.work_J, floor + 1e-12 * absorbed + half_step);
   EXPECT_LT(branch.ties().front().work_J, -absorbed) << "the branch itself is a net source here";
-  // The faces part again: the tie loads on its branch, from the same q_max.
-  const double q_low = D * qc - qu;
-  const auto up = apply_tie(bounded, moved(t, q_low + 0.5 * qu));
-  EXPECT_FALSE(t.held);
+  // The faces part again: below the hold nothing; above it the tie loads as a spring from zero force at
+  // the hold, q_h = D q_c − 68 dq, with the branch's stiffness, on the same q_max.
+  const double q_h = D * qc - held_from * dq;
+  EXPECT_NEAR(t.q_hold_m, q_h, 1e-12 * qc);
+  const auto below = apply_tie(bounded, moved(t, q_h - 0.01 * qu));
+  for (const auto& f : below.f) EXPECT_EQ(f.norm(), 0.0);
+  const auto up = apply_tie(bounded, moved(t, q_h + 0.01 * qu));  // still below q_max = q_h + 0.017 q_u
+  EXPECT_TRUE(t.held) << "on the branch from its hold";
   for (std::size_t i = 0; i < up.f.size(); ++i)
-    EXPECT_NEAR((up.f[i] - 0.5 * (1 - D) * t.force_N[i]).norm(), 0.0, 1e-9 * 100) << "s = (1 − D) φ, φ = ½";
+    EXPECT_NEAR((up.f[i] - 0.01 * (1 - D) * t.force_N[i]).norm(), 0.0, 1e-9 * 100)
+        << "s = (1 − D) φ, φ = 0.01";
 }
 
 // A branch shorter than the opening (q_u = 0.55 q_c < q_max = 0.6 q_c) gives back ½ (1 − D) |R| q_u =
@@ -309,19 +314,24 @@ TEST(Cohesive, ABoundedTieIsHeldOnlyInACallThatGivesBack) {
   apply_tie(z, moved(t, q_shut));
   ASSERT_TRUE(t.held);
   ASSERT_NEAR(t.work_J, 0.5 * t.norm_N * q_shut, 1e-12 * t.norm_N * qu) << "the held call's half step";
-  // Part the faces at a twentieth of the closing speed: loaded from the first call, the work rising.
+  // Part the faces at a twentieth of the closing speed: loaded from the first call, as a spring from zero
+  // force at the hold, the work rising by the area under it.
+  const double w_held = t.work_J;
   double w = t.work_J, q = q_shut;
   for (int k = 1; k <= 40; ++k) {
     q -= q_shut / 20;
     const auto a = apply_tie(z, moved(t, q));
-    EXPECT_FALSE(t.held) << "call " << k;
-    const double s = std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0) * (1 - t.q_max_m / t.q_critical_m);
+    const double s = std::clamp((q - q_shut) / qu, 0.0, 1.0) * (1 - t.q_max_m / t.q_critical_m);
+    ASSERT_GT(s, 0.0);
     for (std::size_t i = 0; i < a.f.size(); ++i)
       EXPECT_NEAR((a.f[i] - s * t.force_N[i]).norm(), 0.0, 1e-9 * 100) << "call " << k;
     EXPECT_GT(t.work_J, w) << "call " << k;
     w = t.work_J;
   }
-  EXPECT_GT(t.work_J, 0.0) << "back past q = 0 it has taken more than the half step it gave";
+  // Past q = 0, q_max grows and D with it (the softening line is far above the spring here), so the area is
+  // that of the spring to 1e-3 of it: ½ |R| (q − q_shut)²/q_u.
+  const double spring = 0.5 * t.norm_N * (q - q_shut) * (q - q_shut) / qu;
+  EXPECT_NEAR(t.work_J - w_held, spring, 1e-3 * spring);
 }
 
 TEST(Cohesive, ABoundedTieHeldAtACheckpointContinuesExactlyAfterTheRestart) {
@@ -340,15 +350,22 @@ TEST(Cohesive, ABoundedTieHeldAtACheckpointContinuesExactlyAfterTheRestart) {
   const double q_now = 0.1 * qc - 0.5 * qu;
   r.resume_at(moved(t, q_now));
   ASSERT_TRUE(r.ties().front().held);
-  // Down a little more (held on both), then up (both load again): the same forces and work to the last bit.
-  for (double q : {q_now - 0.01 * qu, q_now - 0.02 * qu, q_now + 0.1 * qu, q_now + 0.2 * qu}) {
+  // Down a little more (no force on both), then up past the hold (both load from it), and down again: the
+  // same forces and work to the last bit.
+  const double q_h = t.q_hold_m;
+  ASSERT_GT(q_h, q_now + 0.4 * qu);
+  bool loaded = false;
+  for (double q :
+       {q_now - 0.01 * qu, q_now - 0.02 * qu, q_h + 0.01 * qu, q_h + 0.02 * qu, q_h + 0.005 * qu}) {
     const auto x = moved(t, q);
     const auto fa = apply_tie(z, x), fb = apply_tie(r, x);
     for (std::size_t i = 0; i < fa.f.size(); ++i) EXPECT_EQ((fa.f[i] - fb.f[i]).norm(), 0.0) << q;
     EXPECT_EQ(z.ties().front().work_J, r.ties().front().work_J) << q;
     EXPECT_EQ(z.ties().front().held, r.ties().front().held) << q;
+    loaded = loaded || fa.f.front().norm() > 0;
   }
-  EXPECT_FALSE(r.ties().front().held);
+  EXPECT_TRUE(loaded);
+  EXPECT_EQ(r.ties().front().q_hold_m, q_h);
 }
 
 // A checkpoint from before session 34 has no work per tie. Restored, a tie takes the softening's work
@@ -371,4 +388,46 @@ TEST(Cohesive, ATieFromACheckpointWithoutItsWorkTakesTheSofteningsWork) {
   r.resume_at(moved(t, D * qc));
   apply_tie(r, moved(t, D * qc - 0.001 * t.q_unload_m));
   EXPECT_FALSE(r.ties().front().held) << "a short closing on the branch is well above the floor";
+}
+
+// A held tie nudged open, in the leapfrog's own dynamics. The box's particles (1 mg each) get a small parting
+// speed v0 along the pattern and no force but the tie's. A physical tie at zero force is a spring from zero:
+// it turns the faces back and returns at most the kinetic energy they brought, whatever the step. A tie that
+// reloads on its old branch instead jumps from zero to s |R| in one call, and the kick s |R| Δt/m turns the
+// faces round at up to that speed: here 10 times v0, a hundredfold kinetic energy, from nothing (the source
+// ties of session 39's first floored runs). The step is the stability limit's ω Δt = 0.5 of the branch.
+TEST(Cohesive, AHeldTieNudgedOpenReturnsNoMoreThanTheKineticEnergyItWasGiven) {
+  CohesiveZones z(kG, true);
+  z.insert(long_branch_tie());
+  const auto& t = z.ties().front();
+  const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.1;
+  sweep(z, t, 0.0, D * qc, 1000);
+  double q = D * qc;
+  const double dq = qu / 4000;
+  while (!t.held) apply_tie(z, moved(t, q -= dq));
+  const double m_kg = 1e-6, s = 1 - D;
+  const double omega = std::sqrt(s * nR / (qu * m_kg)), dt = 0.5 / omega;
+  // q is a coordinate along the unit pattern R_k/|R|, so its mass is each particle's m.
+  const double v0 = 0.1 * s * nR * dt / m_kg;
+  auto x = moved(t, q);
+  std::vector<Eigen::Vector3d> v(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) v[k] = v0 * t.force_N[k] / nR;
+  auto ke = [&] {
+    double e = 0;
+    for (const auto& vk : v) e += 0.5 * m_kg * vk.squaredNorm();
+    return e;
+  };
+  const double ke0 = ke();
+  double ke_max = ke0;
+  for (int n = 0; n < 400; ++n) {
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] += dt * v[k];
+    const auto a = apply_tie(z, x);
+    for (std::size_t k = 0; k < x.size(); ++k) v[k] -= dt * a.f[k] / m_kg;  // f resists the parting
+    ke_max = std::max(ke_max, ke());
+  }
+  // The leapfrog keeps a shadow energy of a linear spring, so what comes out equals what went in but for
+  // the call that straddles the foot; 1 % allows it.
+  EXPECT_LT(ke_max, 1.01 * ke0) << "the tie gave the faces " << ke_max / ke0 << " times their kinetic energy";
+  EXPECT_GT(ke(), 0.99 * ke0) << "and turned them back elastically: the faces leave the hold closing";
+  EXPECT_LT(v.front().dot(t.force_N.front()), 0.0);
 }

@@ -25,7 +25,11 @@ void CohesiveZones::insert(CohesiveTie tie) {
 
 double CohesiveZones::branch_scale(const CohesiveTie& t, double q) {
   const double qu = t.q_unload_m;
-  return (1 - t.q_max_m / t.q_critical_m) * std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+  // The branch's own foot keeps its original expression, so that the branch law's runs are unchanged to
+  // the last bit.
+  const double phi = t.q_hold_m > t.q_max_m - qu ? std::clamp((q - t.q_hold_m) / qu, 0.0, 1.0)
+                                                 : std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+  return (1 - t.q_max_m / t.q_critical_m) * phi;
 }
 
 void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Vector3d>& f,
@@ -51,14 +55,17 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     // force already applied. Only a call that gives back (dw < 0) is held: one with dw >= 0 cannot lower the
     // net work, and holding it would keep a tie whose net work is a little below the floor (the half step,
     // or the insertion's pre-booked half-kick of closing faces) at no force while its faces part, softening
-    // it to open with nothing carried.
-    if (bounded_ && scale > 0 && t.prev_known) {
+    // it to open with nothing carried. A held tie's branch starts at its hold, where the force is zero, so
+    // it reloads as a spring from zero and gives back only what it took since: it is not checked again
+    // until it is back on its own branch.
+    if (bounded_ && scale > 0 && t.prev_known && !(t.q_hold_m > t.q_max_m - qu)) {
       const double dw = 0.5 * (t.scale_prev + scale) * t.norm_N * (q - t.q_prev_m);
-      t.held = dw < 0 && t.work_J + dw < dissipated_floor_J(t);
-    } else {
-      t.held = false;
+      if (dw < 0 && t.work_J + dw < dissipated_floor_J(t)) {
+        t.q_hold_m = q;
+        scale = 0;
+      }
     }
-    if (t.held) scale = 0;
+    t.held = t.q_hold_m > t.q_max_m - qu;
     book_work(t, q, scale);
     if (opens || drops) {
       t.open = true;
@@ -87,8 +94,9 @@ void CohesiveZones::resume_at(const std::vector<Eigen::Vector3d>& x) {
   for (auto k : active_) {
     auto& t = ties_[k];
     const double q = opening_m(t, x);
+    if (std::isnan(t.q_hold_m)) t.q_hold_m = q;  // held at a session-38 checkpoint: its hold is here
     t.q_prev_m = q;
-    t.scale_prev = t.held ? 0.0 : branch_scale(t, q);
+    t.scale_prev = branch_scale(t, q);
     t.prev_known = true;
   }
 }
@@ -153,13 +161,15 @@ void CohesiveZones::save_state(StateArchive& a) const {
   a.put("cohesive.tie_norm_qc_qmax_area_qu", std::move(scalars), 5);
   a.put("cohesive.tie_links_open", std::move(links), 3);
   a.put_int("cohesive.opened", static_cast<std::int64_t>(opened_));
-  std::vector<double> work;
+  std::vector<double> work, hold;
   std::vector<std::int64_t> reported;
   for (const auto& t : ties_) {
     work.push_back(t.work_J);
+    hold.push_back(t.q_hold_m);
     reported.push_back((t.source_reported ? 1 : 0) + (t.held ? 2 : 0));  // bit 1: held at its last call
   }
   a.put("cohesive.tie_work_J", std::move(work));
+  a.put("cohesive.tie_hold_m", std::move(hold));
   a.put("cohesive.tie_source_reported", std::move(reported));
   a.put_scalar("cohesive.returned_J", returned_J_);
 }
@@ -235,6 +245,14 @@ void CohesiveZones::restore_state(const StateArchive& a, const std::vector<doubl
       ties_[d].source_reported = ((*reported)[d] & 1) != 0;
       ties_[d].held = ((*reported)[d] & 2) != 0;
     }
+  }
+  // Checkpoints of session 38 have the held flag and no hold: resume_at puts it at the restored q.
+  if (a.has("cohesive.tie_hold_m")) {
+    const auto& hold = a.get<double>("cohesive.tie_hold_m", 1, T);
+    for (std::size_t d = 0; d < T; ++d) ties_[d].q_hold_m = hold[d];
+  } else {
+    for (auto& t : ties_)
+      if (t.held) t.q_hold_m = std::numeric_limits<double>::quiet_NaN();
   }
   returned_J_ = a.has("cohesive.returned_J") ? a.get_scalar("cohesive.returned_J") : 0.0;
   sources_.clear();

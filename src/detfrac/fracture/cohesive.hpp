@@ -36,6 +36,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "detfrac/core/state_archive.hpp"
@@ -62,9 +63,15 @@ struct CohesiveTie {
   // ½ |R| q_max for the linear law unloading to the origin (see dissipated_floor_J).
   double work_J = 0;
   double q_prev_m = 0, scale_prev = 1;  // q and s at the last call (at insertion: q = 0 at full force)
-  // Bounded unloading: the last call held the force at zero, since the branch would have taken work_J
-  // below the floor ½ |R| q_max.
-  bool held = false;
+  // Bounded unloading: where the tie was held, a closing call in which its branch would have taken work_J
+  // below the floor ½ |R| q_max. From then on its force is zero there and the branch starts from it:
+  // φ = clamp((q − q_hold)/q_u, 0, 1), a spring from zero force that gives back only what it took since, as
+  // long as q_hold is above the branch's own foot q_max − q_u. (A tie that reloaded on its old branch would
+  // jump from zero to s |R| in one call, and that kick turns the faces round faster than they came: a source,
+  // found in session 39.) NaN after a restore from a checkpoint that had only the held flag: set to the
+  // restored q by resume_at. −∞: never held.
+  double q_hold_m = -std::numeric_limits<double>::infinity();
+  bool held = false;             // q_hold_m is above q_max − q_u: the tie is on the branch from its hold
   bool prev_known = true;        // false after restore_state until resume_at
   bool source_reported = false;  // its net work fell below −G_c A (see CohesiveZones::take_sources)
 };
@@ -74,10 +81,11 @@ class CohesiveZones {
   static constexpr double kUnloadFraction = 0.1;
   static constexpr double kTieOmegaDt = 0.5;  // the material's own ω Δt is up to 2 time.safety = 1.6
 
-  // bounded: a tie carries no force in a call where following its unloading branch would take its net work
-  // below ½ |R| q_max, what it has dissipated (CohesiveUnloading::bounded). So it gives back at most the
-  // ½ (1 − D) |R| q_max a physical tie unloading to the origin stores, and then the half step of the force
-  // the leapfrog has already applied, ½ s_prev |R| |Δq|, in the call where it is first held.
+  // bounded: a tie is held at no force in a call where following its unloading branch would take its net
+  // work below ½ |R| q_max, what it has dissipated (CohesiveUnloading::bounded), and reloads from zero force
+  // there. So it gives back at most the ½ (1 − D) |R| q_max a physical tie unloading to the origin stores,
+  // and then the half step of the force the leapfrog has already applied, ½ s_prev |R| |Δq|, in the call
+  // where it is held.
   explicit CohesiveZones(double energy_J_m2, bool bounded = false)
       : energy_J_m2_(energy_J_m2), bounded_(bounded) {}
   bool bounded() const { return bounded_; }
