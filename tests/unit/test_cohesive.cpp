@@ -328,10 +328,11 @@ TEST(Cohesive, ABoundedTieIsHeldOnlyInACallThatGivesBack) {
     EXPECT_GT(t.work_J, w) << "call " << k;
     w = t.work_J;
   }
-  // Past q = 0, q_max grows and D with it (the softening line is far above the spring here), so the area is
-  // that of the spring to 1e-3 of it: ½ |R| (q − q_shut)²/q_u.
+  // Past q = 0 the spring is still far below the softening line, so D stays 0 and the area is that of the
+  // spring, ½ |R| (q − q_shut)²/q_u (exact trapezoids on a line).
+  EXPECT_EQ(t.q_max_m, 0.0);
   const double spring = 0.5 * t.norm_N * (q - q_shut) * (q - q_shut) / qu;
-  EXPECT_NEAR(t.work_J - w_held, spring, 1e-3 * spring);
+  EXPECT_NEAR(t.work_J - w_held, spring, 1e-9 * spring);
 }
 
 TEST(Cohesive, ABoundedTieHeldAtACheckpointContinuesExactlyAfterTheRestart) {
@@ -425,9 +426,86 @@ TEST(Cohesive, AHeldTieNudgedOpenReturnsNoMoreThanTheKineticEnergyItWasGiven) {
     for (std::size_t k = 0; k < x.size(); ++k) v[k] -= dt * a.f[k] / m_kg;  // f resists the parting
     ke_max = std::max(ke_max, ke());
   }
-  // The leapfrog keeps a shadow energy of a linear spring, so what comes out equals what went in but for
-  // the call that straddles the foot; 1 % allows it.
-  EXPECT_LT(ke_max, 1.01 * ke0) << "the tie gave the faces " << ke_max / ke0 << " times their kinetic energy";
-  EXPECT_GT(ke(), 0.99 * ke0) << "and turned them back elastically: the faces leave the hold closing";
+  // The swing, v0/ω = 0.05 q_u, stays far below where the spring meets the softening line (0.24 q_u above
+  // the hold), so D stays and the spring is linear. The leapfrog conserves a linear spring's discrete energy;
+  // what it does not is the call that straddles the foot, where the force's slope changes, which can move
+  // the kinetic energy by up to (ω Δt)²/4 = 1/16 of itself each way (review of 511d9fa; its scan of v0 found
+  // at most 4.5 %).
+  const double leapfrog = 1 + 0.25 * 0.25;
+  EXPECT_NEAR(t.q_max_m, D * qc, 1e-12 * qc) << "no damage on the spring";
+  EXPECT_LT(ke_max, leapfrog * ke0) << "the tie gave the faces " << ke_max / ke0
+                                    << " times their kinetic energy";
+  EXPECT_GT(ke(), ke0 / leapfrog) << "and turned them back elastically: the faces leave the hold closing";
   EXPECT_LT(v.front().dot(t.force_N.front()), 0.0);
+}
+
+// A held tie opened all the way. On the spring from its hold D stays (q_max = 0.1 q_c) until the spring
+// (1 − D)(q − q_hold)/q_u meets the softening line 1 − q/q_c at q* = (q_c + 0.3 q_hold)/1.3 (q_u = 3 q_c);
+// from there it softens along the line and opens at q_c. So it takes the spring's ½ (1 − D) |R| (q* −
+// q_hold)²/q_u and the line's ½ |R| q_c (1 − q*/q_c)² more: a tie held once still dissipates its G_c A on the
+// way out, but for what it gave back before the hold. (Letting D grow on the spring opened it at q_c having
+// taken a fifth of that: review of 511d9fa.)
+TEST(Cohesive, AHeldTieOpenedAllTheWayMeetsTheSofteningLineAndOpensAtTheCriticalOpening) {
+  CohesiveZones z(kG, true);
+  z.insert(long_branch_tie());
+  const auto& t = z.ties().front();
+  const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.1;
+  sweep(z, t, 0.0, D * qc, 1000);
+  double q = D * qc;
+  const double dq = qu / 4000;
+  while (!t.held) apply_tie(z, moved(t, q -= dq));
+  const double q_hold = t.q_hold_m, w_hold = t.work_J;
+  ASSERT_NEAR(q_hold, q, 1e-12 * qc);
+  const double q_star = (qc + (1 - D) * q_hold * qc / qu) / (1 + (1 - D) * qc / qu);
+  const double spring = 0.5 * (1 - D) * nR * (q_star - q_hold) * (q_star - q_hold) / qu;
+  const double line = 0.5 * nR * qc * (1 - q_star / qc) * (1 - q_star / qc);
+  const int n = 200000;
+  double s_prev = 0, jump = 0;
+  bool opened = false;
+  for (int k = 1; k <= n && !opened; ++k) {
+    const double qk = q_hold + (1.001 * qc - q_hold) * k / n;
+    const auto a = apply_tie(z, moved(t, qk));
+    opened = a.opened;
+    if (!opened) {
+      const double s = a.f.front().norm() / t.force_N.front().norm();
+      jump = std::max(jump, std::abs(s - s_prev));
+      s_prev = s;
+      if (qk < q_star * (1 - 1e-6)) EXPECT_TRUE(t.held) << qk / qc;
+      if (qk > q_star * (1 + 1e-6)) EXPECT_FALSE(t.held) << qk / qc;
+    }
+  }
+  ASSERT_TRUE(opened);
+  EXPECT_FALSE(t.dropped);
+  EXPECT_NEAR(t.work_J - w_hold, spring + line, 1e-4 * (spring + line));
+  EXPECT_LT(jump, 1e-4) << "the force is continuous where the spring meets the line";
+}
+
+// A checkpoint written before the hold and the floor were kept (before 511d9fa and this change) has only
+// the held flag. Restored, the tie's hold is put at the restored opening (no force below it, the spring
+// above) and its floor at ½ |R| q_max.
+TEST(Cohesive, AHeldTieFromACheckpointWithoutItsHoldIsHeldWhereItIsRestored) {
+  CohesiveZones z(kG, true);
+  z.insert(long_branch_tie());
+  const auto& t = z.ties().front();
+  const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.1;
+  sweep(z, t, 0.0, D * qc, 100);
+  sweep(z, t, D * qc, D * qc - 0.5 * qu, 500);
+  ASSERT_TRUE(t.held);
+  StateArchive a;
+  z.save_state(a);
+  a.erase("cohesive.tie_hold_m");
+  a.erase("cohesive.tie_floor_J");
+  const std::vector<double> mass(8, 1e-6);
+  CohesiveZones r(kG, true);
+  r.restore_state(a, mass, 1e-8);
+  const auto& u = r.ties().front();
+  EXPECT_NEAR(u.floor_J, 0.5 * nR * D * qc, 1e-15 * nR * qc);
+  const double q_now = D * qc - 0.5 * qu;
+  r.resume_at(moved(t, q_now));
+  EXPECT_NEAR(u.q_hold_m, q_now, 1e-12 * qc);
+  EXPECT_TRUE(u.held);
+  for (const auto& f : apply_tie(r, moved(t, q_now - 0.01 * qu)).f) EXPECT_EQ(f.norm(), 0.0);
+  const auto up = apply_tie(r, moved(t, q_now + 0.01 * qu));
+  for (std::size_t i = 0; i < up.f.size(); ++i)
+    EXPECT_NEAR((up.f[i] - 0.01 * (1 - D) * t.force_N[i]).norm(), 0.0, 1e-9 * 100);
 }

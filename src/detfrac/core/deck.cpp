@@ -494,9 +494,10 @@ std::vector<KeySpec> build_schema() {
       " a tie that closes soon after insertion gives back up to half its force times q_u, energy no "
       "physical state held (docs/theory.md §6b; 20 J from two ties of one 140k run). bounded: the same "
       "branch, but a tie carries no force in a step where following the branch would take its net work "
-      "below half its force times its largest opening, what a linear tie has dissipated for good, so it "
-      "gives back no more than a tie unloading to the origin stores (within the half step of force already "
-      "applied). "
+      "below what it has dissipated (half its force times its largest opening, for a tie that only "
+      "softened), so it gives back no more than a tie unloading to the origin stores (within the half step "
+      "of force already applied); a held tie reloads from zero force at the opening where it was held, as a "
+      "spring of the branch's stiffness that keeps its damage until it meets the softening line. "
       "Reported per run as `fracture.cohesive.returned_J`.",
       [](Case& c, int v) { c.fracture.cohesive_unloading = static_cast<CohesiveUnloading>(v); }));
   s.push_back(boolean(

@@ -38,9 +38,19 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
   for (std::size_t a = 0; a < active_.size(); ++a) {
     CohesiveTie& t = ties_[active_[a]];
     const double q = opening_m(t, x);
-    t.q_max_m = std::max(t.q_max_m, q);
-    const double D = t.q_max_m / t.q_critical_m;
     const double qu = t.q_unload_m;
+    if (t.q_hold_m > t.q_max_m - qu) {
+      // On the spring from a hold (bounded): damage grows only on the softening line, so D stays until the
+      // spring (1 − D)(q − q_hold)/q_u meets the line 1 − q/q_c, beyond the old q_max; there both give the
+      // same force, and the tie goes on along the line as if it had never been held.
+      if ((1 - t.q_max_m / t.q_critical_m) * (q - t.q_hold_m) / qu >= 1 - q / t.q_critical_m) {
+        t.q_hold_m = -std::numeric_limits<double>::infinity();
+        t.q_max_m = std::max(t.q_max_m, q);
+      }
+    } else {
+      t.q_max_m = std::max(t.q_max_m, q);
+    }
+    const double D = t.q_max_m / t.q_critical_m;
     const bool opens = D >= 1;
     // Shut past its unloading branch by a whole critical opening: the faces have moved across the pattern
     // (interpenetrated, or torn out of its plane), where the tie carries nothing, by the law's own length
@@ -48,25 +58,27 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     const bool drops = !opens && q < t.q_max_m - qu - t.q_critical_m;
     double scale = opens || drops ? 0.0 : branch_scale(t, q);
     // Bounded: the branch from the starting force stores nothing physical, so the tie may give back only
-    // what a physical interface at this q_max could still store. Softened to q_max, a linear tie has
-    // dissipated ½ |R| q_max for good (its work less the ½ (1 − D) |R| q_max an unloading to the origin
-    // returns), so its net work may not fall below that: the second law's floor. The trapezoid is what the
-    // leapfrog books for this call (book_work); holding the force at zero leaves only the half step of the
-    // force already applied. Only a call that gives back (dw < 0) is held: one with dw >= 0 cannot lower the
-    // net work, and holding it would keep a tie whose net work is a little below the floor (the half step,
-    // or the insertion's pre-booked half-kick of closing faces) at no force while its faces part, softening
-    // it to open with nothing carried. A held tie's branch starts at its hold, where the force is zero, so
-    // it reloads as a spring from zero and gives back only what it took since: it is not checked again
-    // until it is back on its own branch.
+    // what a physical interface at this q_max could still store, the ½ (1 − D) |R| q_max an unloading to the
+    // origin returns from its last point on the softening line: its net work may not fall below floor_J,
+    // its work there less that (½ |R| q_max for a tie that only softened): the second law's floor. The
+    // trapezoid is what the leapfrog books for this call (book_work); holding the force at zero leaves only
+    // the half step of the force already applied. Only a call that gives back (dw < 0) is held: one with dw
+    // >= 0 cannot lower the net work, and holding it would keep a tie whose net work is a little below the
+    // floor (the half step, or the insertion's pre-booked half-kick of closing faces) at no force while its
+    // faces part, softening it to open with nothing carried. A held tie's branch starts at its hold, where
+    // the force is zero, so it reloads as a spring from zero and gives back only what it took since: it is
+    // not checked again until the spring has met the softening line. Each call on the line moves the floor
+    // with it.
     if (bounded_ && scale > 0 && t.prev_known && !(t.q_hold_m > t.q_max_m - qu)) {
       const double dw = 0.5 * (t.scale_prev + scale) * t.norm_N * (q - t.q_prev_m);
-      if (dw < 0 && t.work_J + dw < dissipated_floor_J(t)) {
+      if (dw < 0 && t.work_J + dw < t.floor_J) {
         t.q_hold_m = q;
         scale = 0;
       }
     }
     t.held = t.q_hold_m > t.q_max_m - qu;
     book_work(t, q, scale);
+    if (bounded_ && !t.held && q >= t.q_max_m) t.floor_J = t.work_J - 0.5 * (1 - D) * t.norm_N * t.q_max_m;
     if (opens || drops) {
       t.open = true;
       t.dropped = drops;
@@ -94,7 +106,7 @@ void CohesiveZones::resume_at(const std::vector<Eigen::Vector3d>& x) {
   for (auto k : active_) {
     auto& t = ties_[k];
     const double q = opening_m(t, x);
-    if (std::isnan(t.q_hold_m)) t.q_hold_m = q;  // held at a session-38 checkpoint: its hold is here
+    if (std::isnan(t.q_hold_m)) t.q_hold_m = q;  // held at an older checkpoint: its hold is here
     t.q_prev_m = q;
     t.scale_prev = branch_scale(t, q);
     t.prev_known = true;
@@ -121,7 +133,7 @@ double CohesiveZones::branch_potential_J() const {
   for (auto k : active_) {
     const auto& t = ties_[k];
     const double branch = 0.5 * (1 - t.q_max_m / t.q_critical_m) * t.norm_N * t.q_unload_m;
-    e += bounded_ ? std::min(branch, std::max(t.work_J - dissipated_floor_J(t), 0.0)) : branch;
+    e += bounded_ ? std::min(branch, std::max(t.work_J - t.floor_J, 0.0)) : branch;
   }
   return e;
 }
@@ -161,15 +173,17 @@ void CohesiveZones::save_state(StateArchive& a) const {
   a.put("cohesive.tie_norm_qc_qmax_area_qu", std::move(scalars), 5);
   a.put("cohesive.tie_links_open", std::move(links), 3);
   a.put_int("cohesive.opened", static_cast<std::int64_t>(opened_));
-  std::vector<double> work, hold;
+  std::vector<double> work, hold, floor;
   std::vector<std::int64_t> reported;
   for (const auto& t : ties_) {
     work.push_back(t.work_J);
     hold.push_back(t.q_hold_m);
-    reported.push_back((t.source_reported ? 1 : 0) + (t.held ? 2 : 0));  // bit 1: held at its last call
+    floor.push_back(t.floor_J);
+    reported.push_back((t.source_reported ? 1 : 0) + (t.held ? 2 : 0));  // bit 1: on the spring from a hold
   }
   a.put("cohesive.tie_work_J", std::move(work));
   a.put("cohesive.tie_hold_m", std::move(hold));
+  a.put("cohesive.tie_floor_J", std::move(floor));
   a.put("cohesive.tie_source_reported", std::move(reported));
   a.put_scalar("cohesive.returned_J", returned_J_);
 }
@@ -246,7 +260,15 @@ void CohesiveZones::restore_state(const StateArchive& a, const std::vector<doubl
       ties_[d].held = ((*reported)[d] & 2) != 0;
     }
   }
-  // Checkpoints of session 38 have the held flag and no hold: resume_at puts it at the restored q.
+  // Checkpoints before 511d9fa have the held flag and no hold: resume_at puts it at the restored q. Before
+  // session 39's last change they have no floor either: it is ½ |R| q_max, a tie's floor had it only
+  // softened.
+  if (a.has("cohesive.tie_floor_J")) {
+    const auto& floor = a.get<double>("cohesive.tie_floor_J", 1, T);
+    for (std::size_t d = 0; d < T; ++d) ties_[d].floor_J = floor[d];
+  } else {
+    for (auto& t : ties_) t.floor_J = dissipated_floor_J(t);
+  }
   if (a.has("cohesive.tie_hold_m")) {
     const auto& hold = a.get<double>("cohesive.tie_hold_m", 1, T);
     for (std::size_t d = 0; d < T; ++d) ties_[d].q_hold_m = hold[d];

@@ -59,19 +59,24 @@ struct CohesiveTie {
   bool dropped = false;  // opened by being shut past q_max − q_u − q_c, not by softening
   // The tie's own share of the booked work ∫ f_coh · du (history.csv cohesive_J): the trapezoid
   // ½ (s_prev + s) |R| (q − q_prev) per call, s = (1 − D) φ, which is exactly what the leapfrog books, since
-  // f = s R and R · du = |R| dq. A physical tie's net work is never below what it has dissipated,
-  // ½ |R| q_max for the linear law unloading to the origin (see dissipated_floor_J).
+  // f = s R and R · du = |R| dq. A physical tie's net work is never below what it has dissipated (see
+  // floor_J).
   double work_J = 0;
   double q_prev_m = 0, scale_prev = 1;  // q and s at the last call (at insertion: q = 0 at full force)
   // Bounded unloading: where the tie was held, a closing call in which its branch would have taken work_J
-  // below the floor ½ |R| q_max. From then on its force is zero there and the branch starts from it:
+  // below floor_J. From then on its force is zero there and the branch starts from it:
   // φ = clamp((q − q_hold)/q_u, 0, 1), a spring from zero force that gives back only what it took since, as
   // long as q_hold is above the branch's own foot q_max − q_u. (A tie that reloaded on its old branch would
   // jump from zero to s |R| in one call, and that kick turns the faces round faster than they came: a source,
-  // found in session 39.) NaN after a restore from a checkpoint that had only the held flag: set to the
-  // restored q by resume_at. −∞: never held.
+  // found in session 39.) On that spring D stays: damage grows only on the softening line, which the
+  // spring meets beyond the old q_max; there the hold is cleared (−∞) and the tie goes on along the line.
+  // NaN after a restore from a checkpoint that had only the held flag: set to the restored q by resume_at.
   double q_hold_m = -std::numeric_limits<double>::infinity();
-  bool held = false;             // q_hold_m is above q_max − q_u: the tie is on the branch from its hold
+  bool held = false;  // q_hold_m is above q_max − q_u: the tie is on the spring from its hold
+  // Bounded: the net work below which a closing call is held: the work at the tie's last point on the
+  // softening line less the ½ (1 − D) |R| q_max an unloading to the origin would return from there (for a
+  // tie that only softened, its dissipation ½ |R| q_max, to the trapezoids' rounding).
+  double floor_J = 0;
   bool prev_known = true;        // false after restore_state until resume_at
   bool source_reported = false;  // its net work fell below −G_c A (see CohesiveZones::take_sources)
 };
@@ -82,10 +87,13 @@ class CohesiveZones {
   static constexpr double kTieOmegaDt = 0.5;  // the material's own ω Δt is up to 2 time.safety = 1.6
 
   // bounded: a tie is held at no force in a call where following its unloading branch would take its net
-  // work below ½ |R| q_max, what it has dissipated (CohesiveUnloading::bounded), and reloads from zero force
-  // there. So it gives back at most the ½ (1 − D) |R| q_max a physical tie unloading to the origin stores,
-  // and then the half step of the force the leapfrog has already applied, ½ s_prev |R| |Δq|, in the call
-  // where it is held.
+  // work below its floor (CohesiveTie::floor_J; ½ |R| q_max, what it has dissipated, for a tie that only
+  // softened), and reloads from zero force there as a spring that keeps D until it meets the softening
+  // line (CohesiveUnloading::bounded). So from its last point on the line it gives back at most the
+  // ½ (1 − D) |R| q_max a physical tie unloading to the origin stores, and the half step of the force the
+  // leapfrog has already applied, ½ s_prev |R| |Δq|, in the call where it is held; on the spring, no more
+  // than it took since the hold, but for the leapfrog's error where the force's slope changes (at most
+  // (ω Δt)²/4 of the faces' kinetic energy per crossing).
   explicit CohesiveZones(double energy_J_m2, bool bounded = false)
       : energy_J_m2_(energy_J_m2), bounded_(bounded) {}
   bool bounded() const { return bounded_; }
