@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <vector>
 
 #include "detfrac/core/state_archive.hpp"
@@ -206,6 +207,25 @@ CohesiveTie long_branch_tie() {
   return tie;
 }
 
+// The bounded zones as restored from a checkpoint of z written without the entries `drop` (an older layout).
+CohesiveZones restored_without(const CohesiveZones& z, std::initializer_list<const char*> drop) {
+  StateArchive a;
+  z.save_state(a);
+  for (const char* k : drop) a.erase(k);
+  CohesiveZones r(kG, true);
+  r.restore_state(a, std::vector<double>(8, 1e-6), 1e-8);
+  return r;
+}
+
+// Opens the tie to D q_c in 1000 steps, then shuts it in steps of q_u/4000 until it is held; the opening
+// then.
+double open_then_hold(CohesiveZones& z, const CohesiveTie& t, double D) {
+  sweep(z, t, 0.0, D * t.q_critical_m, 1000);
+  double q = D * t.q_critical_m;
+  while (!t.held) apply_tie(z, moved(t, q -= t.q_unload_m / 4000));
+  return q;
+}
+
 }  // namespace
 
 TEST(Cohesive, ABoundedTieFollowsTheBranchWhileItsWorkLastsThenCarriesNothingAndLoadsAgain) {
@@ -378,13 +398,7 @@ TEST(Cohesive, ATieFromACheckpointWithoutItsWorkTakesTheSofteningsWork) {
   const auto& t = z.ties().front();
   const double nR = t.norm_N, qc = t.q_critical_m, D = 0.3;
   sweep(z, t, 0.0, D * qc, 300);
-  StateArchive a;
-  z.save_state(a);
-  a.erase("cohesive.tie_work_J");
-  a.erase("cohesive.tie_source_reported");
-  const std::vector<double> mass(8, 1e-6);
-  CohesiveZones r(kG, true);
-  r.restore_state(a, mass, 1e-8);
+  CohesiveZones r = restored_without(z, {"cohesive.tie_work_J", "cohesive.tie_source_reported"});
   EXPECT_NEAR(r.ties().front().work_J, nR * qc * (D - 0.5 * D * D), 1e-12 * nR * qc);
   r.resume_at(moved(t, D * qc));
   apply_tie(r, moved(t, D * qc - 0.001 * t.q_unload_m));
@@ -402,10 +416,7 @@ TEST(Cohesive, AHeldTieNudgedOpenReturnsNoMoreThanTheKineticEnergyItWasGiven) {
   z.insert(long_branch_tie());
   const auto& t = z.ties().front();
   const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.1;
-  sweep(z, t, 0.0, D * qc, 1000);
-  double q = D * qc;
-  const double dq = qu / 4000;
-  while (!t.held) apply_tie(z, moved(t, q -= dq));
+  double q = open_then_hold(z, t, D);
   const double m_kg = 1e-6, s = 1 - D;
   const double omega = std::sqrt(s * nR / (qu * m_kg)), dt = 0.5 / omega;
   // q is a coordinate along the unit pattern R_k/|R|, so its mass is each particle's m.
@@ -450,10 +461,7 @@ TEST(Cohesive, AHeldTieOpenedAllTheWayMeetsTheSofteningLineAndOpensAtTheCritical
   z.insert(long_branch_tie());
   const auto& t = z.ties().front();
   const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.1;
-  sweep(z, t, 0.0, D * qc, 1000);
-  double q = D * qc;
-  const double dq = qu / 4000;
-  while (!t.held) apply_tie(z, moved(t, q -= dq));
+  double q = open_then_hold(z, t, D);
   const double q_hold = t.q_hold_m, w_hold = t.work_J;
   ASSERT_NEAR(q_hold, q, 1e-12 * qc);
   const double q_star = (qc + (1 - D) * q_hold * qc / qu) / (1 + (1 - D) * qc / qu);
@@ -470,8 +478,11 @@ TEST(Cohesive, AHeldTieOpenedAllTheWayMeetsTheSofteningLineAndOpensAtTheCritical
       const double s = a.f.front().norm() / t.force_N.front().norm();
       jump = std::max(jump, std::abs(s - s_prev));
       s_prev = s;
-      if (qk < q_star * (1 - 1e-6)) EXPECT_TRUE(t.held) << qk / qc;
-      if (qk > q_star * (1 + 1e-6)) EXPECT_FALSE(t.held) << qk / qc;
+      if (qk < q_star * (1 - 1e-6)) {
+        EXPECT_TRUE(t.held) << qk / qc;
+      } else if (qk > q_star * (1 + 1e-6)) {
+        EXPECT_FALSE(t.held) << qk / qc;
+      }
     }
   }
   ASSERT_TRUE(opened);
@@ -491,13 +502,7 @@ TEST(Cohesive, AHeldTieFromACheckpointWithoutItsHoldIsHeldWhereItIsRestored) {
   sweep(z, t, 0.0, D * qc, 100);
   sweep(z, t, D * qc, D * qc - 0.5 * qu, 500);
   ASSERT_TRUE(t.held);
-  StateArchive a;
-  z.save_state(a);
-  a.erase("cohesive.tie_hold_m");
-  a.erase("cohesive.tie_floor_J");
-  const std::vector<double> mass(8, 1e-6);
-  CohesiveZones r(kG, true);
-  r.restore_state(a, mass, 1e-8);
+  CohesiveZones r = restored_without(z, {"cohesive.tie_hold_m", "cohesive.tie_floor_J"});
   const auto& u = r.ties().front();
   EXPECT_NEAR(u.floor_J, 0.5 * nR * D * qc, 1e-15 * nR * qc);
   const double q_now = D * qc - 0.5 * qu;
