@@ -27,8 +27,8 @@ double CohesiveZones::branch_scale(const CohesiveTie& t, double q) {
   const double qu = t.q_unload_m;
   // The branch's own foot keeps its original expression, so that the branch law's runs are unchanged to
   // the last bit.
-  const double phi = t.q_hold_m > t.q_max_m - qu ? std::clamp((q - t.q_hold_m) / qu, 0.0, 1.0)
-                                                 : std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
+  const double phi = on_hold_spring(t) ? std::clamp((q - t.q_hold_m) / qu, 0.0, 1.0)
+                                       : std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
   return (1 - t.q_max_m / t.q_critical_m) * phi;
 }
 
@@ -39,7 +39,7 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     CohesiveTie& t = ties_[active_[a]];
     const double q = opening_m(t, x);
     const double qu = t.q_unload_m;
-    if (t.q_hold_m > t.q_max_m - qu) {
+    if (on_hold_spring(t)) {
       // On the spring from a hold (bounded): damage grows only on the softening line, so D stays until the
       // spring (1 − D)(q − q_hold)/q_u meets the line 1 − q/q_c, beyond the old q_max; there both give the
       // same force, and the tie goes on along the line as if it had never been held.
@@ -69,14 +69,14 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     // the force is zero, so it reloads as a spring from zero and gives back only what it took since: it is
     // not checked again until the spring has met the softening line. Each call on the line moves the floor
     // with it.
-    if (bounded_ && scale > 0 && t.prev_known && !(t.q_hold_m > t.q_max_m - qu)) {
+    if (bounded_ && scale > 0 && t.prev_known && !on_hold_spring(t)) {
       const double dw = 0.5 * (t.scale_prev + scale) * t.norm_N * (q - t.q_prev_m);
       if (dw < 0 && t.work_J + dw < t.floor_J) {
         t.q_hold_m = q;
         scale = 0;
       }
     }
-    t.held = t.q_hold_m > t.q_max_m - qu;
+    t.held = on_hold_spring(t);
     book_work(t, q, scale);
     if (bounded_ && !t.held && q >= t.q_max_m) t.floor_J = t.work_J - 0.5 * (1 - D) * t.norm_N * t.q_max_m;
     if (opens || drops) {

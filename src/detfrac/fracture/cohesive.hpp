@@ -119,7 +119,7 @@ class CohesiveZones {
   // through the rebuild): with q_u = q_stable > q_c that is more than the tie's whole G_c A.
   double returned_J() const { return returned_J_; }
   // ½ (1 − D) |R| q_u summed over the live ties: what they could still give back that way (bounded: no more
-  // than each tie's net work above its floor ½ |R| q_max).
+  // than each tie's net work above its floor_J).
   double branch_potential_J() const;
   // Ties whose net work has fallen below −G_c A since the last call, each reported once: net energy
   // sources, gave back more than they can ever dissipate (the caller warns, with where and when).
@@ -147,8 +147,10 @@ class CohesiveZones {
   void book_work(CohesiveTie& t, double q, double scale);
   // s = (1 − D) φ(q) on the softening line and its unloading branch, D = q_max/q_c.
   static double branch_scale(const CohesiveTie& t, double q);
+  // The hold lies above the branch's own foot q_max − q_u: the tie is on the spring from its hold (held).
+  static bool on_hold_spring(const CohesiveTie& t) { return t.q_hold_m > t.q_max_m - t.q_unload_m; }
   // ½ |R| q_max: what a linear tie softened to q_max has dissipated for good, whatever way it unloads; the
-  // bounded law's floor for the tie's net work.
+  // floor of a tie that only softened (given to ties restored from checkpoints without tie_floor_J).
   static double dissipated_floor_J(const CohesiveTie& t) { return 0.5 * t.norm_N * t.q_max_m; }
   // q = Σ R_k · (x_k − x_0,k) / |R|.
   static double opening_m(const CohesiveTie& t, const std::vector<Eigen::Vector3d>& x);
