@@ -56,11 +56,11 @@ check '[ -n "$(rj whole)" ] && [ "$(rj whole)" = "$(rj split)" ]' \
 # The same with the through-wall mass scaling (time.through_wall_inertia): which columns are still coupled, and
 # the column sums the column-translation bound reads, are rebuilt on restart from the broken links, so the
 # continued run must again equal the run in one go. At 8 MPa the cracks cut loose fragments whose columns are
-# released (2 by 80 us, 3 by 90 us), so the split falls after a release and before another: the restart must
-# rebuild the released set and the column sums (a split at 80 us, not at 62 or 66, catches a restart that
-# keeps the intact sums), and release the next one itself.
+# released (with the bounded tie law: 3 by 60 us, 4 by 70 and 80 us, 5 by 95 us; the branch law, the default
+# before session 40, gave 2 by 80 us and 3 by 90 us), so the split at 80 us falls after a release and before
+# another: the restart must rebuild the released set and the column sums, and release the next one itself.
 W=(--set 'load.pressure="8 MPa"' --set time.through_wall_inertia=9)
-run --out wall_whole --set 'time.end="90 us"' "${W[@]}"
+run --out wall_whole --set 'time.end="95 us"' "${W[@]}"
 check '[ $? -eq 0 ]' "through-wall scaling: run in one go"
 # The energy ledger of the same run: mass added to a coupled column's member changes the column's relative
 # kinetic energy too, which add_mass books with the column's whole kinetic energy. Booking only the lumped
@@ -72,8 +72,8 @@ released() { grep -o '"columns_released": [0-9]*' "$1/summary.json" | grep -o '[
 run --out wall_split --set 'time.end="80 us"' "${W[@]}"
 before=$(released wall_split); all=$(released wall_whole)
 check '[ "${before:-0}" -gt 0 ] && [ "$before" -lt "${all:-0}" ]' \
-  "through-wall scaling: columns released before the split ($before) and after it ($all by 90 us)"
-run --out wall_split --set 'time.end="90 us"' "${W[@]}" --restart
+  "through-wall scaling: columns released before the split ($before) and after it ($all by 95 us)"
+run --out wall_split --set 'time.end="95 us"' "${W[@]}" --restart
 check '[ $? -eq 0 ] && cmp -s wall_whole/history.csv wall_split/history.csv && cmp -s wall_whole/crack_map.csv wall_split/crack_map.csv' \
   "through-wall scaling: history.csv and crack_map.csv of the continued run equal the run in one go"
 check '[ -n "$all" ] && [ "$(released wall_split)" = "$all" ]' "through-wall scaling: the continued run releases the same columns"
@@ -106,7 +106,7 @@ check 'cmp -s whole/history.csv stop/history.csv' "history.csv after stop + rest
 # Refusals: exit 2, nothing touched.
 cp stop/summary.json before.json
 run --out stop --set 'time.end="70 us"' --set fracture.threshold_factor=2 --restart; rc=$?
-check '[ $rc -eq 2 ] && grep -q "deck differs" log.txt && cmp -s before.json stop/summary.json' "a changed deck is refused (exit $rc)"
+check '[ $rc -eq 2 ] && grep -q "deck differs" log.txt && grep -q "threshold_factor: was 1, now 2" log.txt && cmp -s before.json stop/summary.json' "a changed deck is refused (exit $rc)"
 run --out stop --set 'time.end="70 us"' --restart; rc=$?
 check '[ $rc -eq 2 ] && grep -q "raise" log.txt && cmp -s before.json stop/summary.json' "a finished run without a later time.end is refused (exit $rc)"
 run --out nothing_here --restart; rc=$?

@@ -353,6 +353,10 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
   EXPECT_FALSE(run::restart_new_keys(now, older).has_value()) << "a key dropped by the new build";
   const std::string changed = deck::load_text("", "a.toml", {"fracture.erosion=false"}).resolved_toml;
   EXPECT_FALSE(run::restart_new_keys(now, changed).has_value()) << "a changed value";
+  EXPECT_EQ(run::restart_changed_keys(now, changed),
+            std::vector<std::string>{"[fracture] erosion: was true, now false"});
+  EXPECT_EQ(run::restart_changed_keys(now, older),
+            std::vector<std::string>{"[fracture] erosion_temperature (gone: this build has no such key)"});
   // The resolved deck annotates a key left at its default ("  # default"); set to that value explicitly, it
   // is the same deck.
   const std::string explicit_default =
@@ -375,6 +379,13 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
   ASSERT_TRUE(added_hot.has_value());
   EXPECT_FALSE(run::restart_legacy_conflict(*added_hot).has_value()) << "continued the old way";
   EXPECT_FALSE(run::restart_legacy_conflict(*added).has_value()) << "a key without a legacy value";
+  // fracture.cohesive_unloading: "branch" before session 38, default "bounded" from session 40.
+  const auto added_law = run::restart_new_keys(without_line(now, "cohesive_unloading = "), now);
+  ASSERT_TRUE(added_law.has_value());
+  const auto law_conflict = run::restart_legacy_conflict(*added_law);
+  ASSERT_TRUE(law_conflict.has_value()) << "the default is bounded, the checkpoint ran branch";
+  EXPECT_NE(law_conflict->find("--set fracture.cohesive_unloading='\"branch\"'"), std::string::npos)
+      << *law_conflict;
   EXPECT_EQ(run::restart_new_keys(explicit_default, now), std::vector<std::string>{});
   // A '#' inside a string is not a comment: what follows it still counts.
   const std::string hash_a = deck::load_text("", "a.toml", {"case.description=\"shot # 1\""}).resolved_toml;

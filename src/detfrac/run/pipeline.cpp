@@ -548,10 +548,28 @@ std::optional<std::vector<std::string>> restart_new_keys(const std::string& save
   return added;
 }
 
+std::vector<std::string> restart_changed_keys(const std::string& saved, const std::string& now) {
+  std::map<std::string, std::string> now_value;
+  for (const auto& l : restart_identity(now)) now_value[line_key(l)] = l.substr(line_key(l).size());
+  std::vector<std::string> out;
+  for (const auto& l : restart_identity(saved)) {
+    const std::string key = line_key(l), was = l.substr(key.size());
+    const auto it = now_value.find(key);
+    if (it == now_value.end())
+      out.push_back(fmt::format("{} (gone: this build has no such key)", key));
+    else if (it->second != was)
+      out.push_back(fmt::format("{}: was{}, now{}", key, was.substr(2), it->second.substr(2)));
+  }
+  return out;
+}
+
 std::optional<std::string> restart_legacy_conflict(const std::vector<std::string>& added) {
   // Keys added with a default other than the behaviour before them: a checkpoint without one ran the old way,
   // and the stages recomputed on restart (the gas run) must too.
-  static const std::map<std::string, std::string> legacy = {{"[gas] ignition", "\"hot_region\""}};
+  // fracture.cohesive_unloading came with the old behaviour as its default (session 38) and changed it in
+  // session 40, so only a checkpoint from before session 38 lacks it, and that one ran "branch".
+  static const std::map<std::string, std::string> legacy = {{"[gas] ignition", "\"hot_region\""},
+                                                            {"[fracture] cohesive_unloading", "\"branch\""}};
   for (const auto& l : added) {
     const auto it = legacy.find(line_key(l));
     if (it == legacy.end()) continue;
@@ -639,10 +657,12 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
     }
     const auto new_keys = restart_new_keys(restart->get_text("run.resolved_toml"), resolved_toml);
     if (!new_keys)
-      throw InputError(
-          fmt::format("--restart: the deck differs from the one {} was written with (only time.end and "
-                      "the [output] keys may change); compare with {}",
-                      checkpoint_path.string(), (opt.out_dir / "resolved.toml").string()));
+      throw InputError(fmt::format(
+          "--restart: the deck differs from the one {} was written with (only time.end and "
+          "the [output] keys may change): {}; compare with {}",
+          checkpoint_path.string(),
+          fmt::join(restart_changed_keys(restart->get_text("run.resolved_toml"), resolved_toml), "; "),
+          (opt.out_dir / "resolved.toml").string()));
     if (restart_provenance(restart->get_text("run.resolved_toml")) != restart_provenance(resolved_toml))
       spdlog::warn("--restart: {} was written by another build ({}); this is {}", checkpoint_path.string(),
                    restart_provenance(restart->get_text("run.resolved_toml")),

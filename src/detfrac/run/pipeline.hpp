@@ -58,6 +58,9 @@ struct RunOptions {
 // value") of keys the checkpoint's build did not have yet, which a newer build may add (they take their
 // values from the restart on), or nullopt when the decks differ in anything else.
 std::optional<std::vector<std::string>> restart_new_keys(const std::string& saved, const std::string& now);
+// When restart_new_keys refuses: each key of `saved` that `now` changes or lacks, as "[section] key: was
+// V, now W" (or "... (gone: ...)"), for the error to name.
+std::vector<std::string> restart_changed_keys(const std::string& saved, const std::string& now);
 // Among the keys restart_new_keys found added, one whose default differs from the behaviour before it was
 // added (gas.ignition: "hot_region" before session 26) and that the deck does not set to that behaviour: the
 // error's text (the key, the value it must take, how to set it), or nothing.
