@@ -50,7 +50,7 @@ check 'grep -q "\"restarted\": true" split/summary.json' "summary.json records t
 # Each cohesive tie books its own work, from the q and s of its last call, which the restart rebuilds from the
 # restored positions (CohesiveZones::resume_at): the energy the ties gave back comes out the same.
 rj() { grep -o '"returned_J": [0-9.e+-]*' "$1/summary.json" | grep -o '[0-9.e+-]*$'; }
-check '[ -n "$(rj whole)" ] && [ "$(rj whole)" = "$(rj split)" ]' \
+check '[ -n "$(rj whole)" ] && awk -v r="$(rj whole)" "BEGIN { exit !(r + 0 > 0) }" && [ "$(rj whole)" = "$(rj split)" ]' \
   "the ties' given-back energy of the continued run equals the run in one go ($(rj whole) J)"
 
 # The same with the through-wall mass scaling (time.through_wall_inertia): which columns are still coupled, and

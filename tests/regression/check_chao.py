@@ -14,31 +14,36 @@ the 0.59 ms of the 280k run). What is physics and what is baseline:
     threshold, so it must fail before the first hoop peak; measured at the ligament's upstream end, 9.7 us
     after the front reached it. Both tips stay below the Rayleigh speed (2876 m/s); neither side severs by 0.4 ms.
   * against the experiment (reference_data.md §1c, 2 in): the crack farther from the detonation (downstream)
-    turns round the tube, to at least 45 deg of arc. (The experiment's branched both ways; ours did in all 7
-    ensemble runs below, but in only 4 of 7 with the session-10 code, so branching is reported, not asserted.)
+    turns round the tube, to at least 45 deg of arc. (The experiment's branched both ways; ours did in 13 of the
+    14 ensemble runs below, and in only 4 of 7 with the session-10 code, so branching is reported, not asserted.)
   * regression baseline, a stated chaos band: the axial crack lengths past each notch end at 0.4 ms must lie
-    within the range of an ensemble of seven runs of the shipped case whose step differs by at most 0.04 %
-    (time.safety 0.7997 ... 0.8003; docs/validation.md, "Regression run"), widened by two lattice rings
-    (3.16 mm) each way. With the code of session 17 (the selective mass scaling holds a stiffened particle to
-    the step's own bound, time.mass_scaling_bound = "step", the default since then) the runs gave
-    44.2 / 44.2 / 44.2 / 41.0 / 50.5 / 56.8 / 41.0 mm upstream (mean 46.0, sd 5.7) and
-    47.3 / 56.8 / 47.3 / 44.2 / 28.4 / 39.4 / 67.9 mm downstream (mean 47.3, sd 12.6), for safety 0.8 (the
-    shipped deck, first), 0.7999, 0.8001, 0.7998, 0.8002, 0.7997, 0.8003; downstream arcs
-    153 / 153 / 149 / 108 / 126 / 149 / 162 deg, every member branched on both sides. The same code on the
-    machine of sessions 30-37 draws other members (the shipped one runs 47.3 / 41.0 mm, and two of its seven
-    fall outside this band; docs/validation.md, session 30), so the band is one machine's seven, not a bound. A 0.01 % change of the
-    step is far below any physical or discretisation effect, so the spread is how far rounding-level detail
-    moves a crack of this model at 34.6k particles, and a tighter band would test rounding. Why the values
-    are right: the thread count does not enter (2 threads reproduce the 1-thread run to the last digit); the
-    tips leave the notch ends at about 0.22 ms, so 28-68 mm is a mean advance of 160-380 m/s, below 0.14 c_R,
-    the range of dynamic ductile crack growth; no measured Chao crack speed exists to compare with
-    (reference_data.md §1c: NOT FOUND). The mass scaling's added inertia shortens the cracks: the same deck
-    without it (time.max_step_reduction = 1e9, the step halves instead) gave 66.3 / 50.5 mm, the `own` bound's
-    ensemble 34.7-37.9 / 25.2-39.4 mm, this one's 41.0-56.8 / 28.4-67.9 mm, nearer the unscaled run.
-    Earlier baselines: 34.7-37.9 / 25.2-39.4 mm from 7 runs of the session-10 code (the `own` bound; its
-    0.7999 member turned 41 deg, short of MIN_TURN_DEG, which was kept); 26.8-36.3 / 18.9-64.7 mm from 7 runs
-    of the session-8 code; 28.4-48.9 / 25.2-69.5 mm from 7 runs of the code before dropped ties; 40 / 27 mm
-    from 3 runs of the session-6 code; 50.5 / 53.7 mm from the code before mass scaling.
+    within the range of an ensemble of fourteen runs of the shipped case whose step differs by at most 0.09 %
+    (time.safety 0.7993 ... 0.8006; docs/validation.md, "Session 40"), widened by two lattice rings (3.16 mm)
+    each way. Drawn in session 40 with the bounded tie law (fracture.cohesive_unloading = "bounded", the
+    default since then; docs/theory.md §6b), 157d910's code: upstream / downstream in mm
+      safety 0.8 (the shipped deck) 53.7 / 60.0;  0.7999 53.7 / 112.2;  0.8001 39.4 / 31.5;  0.7998 34.7 / 53.7;
+      0.8002 55.2 / 23.6;  0.7997 45.8 / 60.0;  0.8003 41.0 / 69.5;  0.7996 53.7 / 28.4;  0.8004 63.2 / 91.6;
+      0.7995 56.8 / 56.8;  0.8005 44.2 / 91.6;  0.7994 41.0 / 72.6;  0.8006 53.7 / 91.6;  0.7993 64.7 / 86.9
+    (the first seven ran in session 39 with 6571744; rerun in session 40 with 157d910, all seven gave the same
+    numbers). 13 of the 14 turn their downstream crack past 45 deg (0.7998: 36 deg, one way).
+    A 0.01 % change of the step is far below any physical or discretisation effect, so the spread is how far
+    rounding-level detail moves a crack of this model at 34.6k particles, and a tighter band would test
+    rounding. The branch law's fourteen on the same machine (157d910; 0.8 gives 47.3 / 41.0, as session 30's
+    code did): upstream 43.2 +- 9.5 (18.9-56.8) mm, downstream 42.9 +- 12.4 (18.9-60.0) mm, against the bounded
+    law's 50.1 +- 9.1 and 66.4 +- 26.7 mm: the bounded law runs the downstream crack 23.5 mm further (3.0
+    standard errors), so this band is the bounded law's own; one branch member (0.8003, upstream 18.9 mm) falls
+    outside it.
+    Why the values are right: the thread count does not enter (2 threads reproduce the 1-thread run to the last
+    digit); the tips leave the notch ends at about 0.22 ms, so 24-112 mm is a mean advance of 130-630 m/s,
+    below 0.22 c_R, the range of dynamic ductile crack growth; no measured Chao crack speed exists to compare
+    with (reference_data.md §1c: NOT FOUND). The mass scaling's added inertia shortens the cracks: the same deck
+    without it (time.max_step_reduction = 1e9, the step halves instead) gave 66.3 / 50.5 mm with the branch law
+    (session 17).
+    Earlier baselines, all with the branch law: 41.0-56.8 / 28.4-67.9 mm from 7 runs of the session-17 code
+    on another machine (on the machine of sessions 30-40 two of those seven safeties fall outside it);
+    34.7-37.9 / 25.2-39.4 mm from 7 runs of the session-10 code (the `own` mass-scaling bound); 26.8-36.3 /
+    18.9-64.7 mm from 7 runs of the session-8 code; 28.4-48.9 / 25.2-69.5 mm from 7 runs of the code before
+    dropped ties; 40 / 27 mm from 3 runs of the session-6 code; 50.5 / 53.7 mm from the code before mass scaling.
 """
 import json
 import sys
@@ -53,11 +58,11 @@ RING_M = 3.16e-3
 
 # The chaos band: (ensemble minimum, maximum) in metres, widened by BAND_RINGS lattice rings each way.
 ENSEMBLE = {
-    "upstream_axial_length_m": (41.02e-3, 56.83e-3),
-    "downstream_axial_length_m": (28.36e-3, 67.90e-3),
+    "upstream_axial_length_m": (34.69e-3, 64.73e-3),
+    "downstream_axial_length_m": (23.62e-3, 112.17e-3),
 }
 BAND_RINGS = 2
-MIN_TURN_DEG = 45.0  # downstream arc: session-17 ensemble 108-162 deg (session-10 code 41-117, 6 of 7 >= 45)
+MIN_TURN_DEG = 45.0  # the experiment's turn; session-40 ensemble 36-189 deg, 13 of 14 >= 45 (session 17: 108-162)
 CJ_SPEED_M_S = 2402.1  # reference_data.md §2, 180 kPa
 NOTCH_LENGTH_M = 50.8e-3
 BREATHING_PERIOD_S = 25e-6  # 2 pi R / c_0, R = 20.2 mm, c_0 = 5040 m/s

@@ -357,6 +357,15 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
             std::vector<std::string>{"[fracture] erosion: was true, now false"});
   EXPECT_EQ(run::restart_changed_keys(now, older),
             std::vector<std::string>{"[fracture] erosion_temperature (gone: this build has no such key)"});
+  // The probes' blocks share a section name; each is compared with its own counterpart.
+  const std::string two_probes =
+      "[[probe]]\nname = \"a\"\nz = \"10 mm\"\n[[probe]]\nname = \"b\"\nz = \"20 mm\"\n";
+  std::string moved = two_probes;
+  moved.replace(moved.rfind("20 mm"), 5, "30 mm");
+  EXPECT_FALSE(run::restart_new_keys(two_probes, moved).has_value());
+  EXPECT_EQ(run::restart_changed_keys(two_probes, moved),
+            std::vector<std::string>{"[[probe]]#2 z: was \"20 mm\", now \"30 mm\""});
+  EXPECT_EQ(run::restart_new_keys(two_probes, two_probes), std::vector<std::string>{});
   // The resolved deck annotates a key left at its default ("  # default"); set to that value explicitly, it
   // is the same deck.
   const std::string explicit_default =
@@ -386,6 +395,11 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
   ASSERT_TRUE(law_conflict.has_value()) << "the default is bounded, the checkpoint ran branch";
   EXPECT_NE(law_conflict->find("--set fracture.cohesive_unloading='\"branch\"'"), std::string::npos)
       << *law_conflict;
+  const std::string branch =
+      deck::load_text("", "a.toml", {"fracture.cohesive_unloading=\"branch\""}).resolved_toml;
+  const auto added_branch = run::restart_new_keys(without_line(now, "cohesive_unloading = "), branch);
+  ASSERT_TRUE(added_branch.has_value());
+  EXPECT_FALSE(run::restart_legacy_conflict(*added_branch).has_value()) << "continued with the branch law";
   EXPECT_EQ(run::restart_new_keys(explicit_default, now), std::vector<std::string>{});
   // A '#' inside a string is not a comment: what follows it still counts.
   const std::string hash_a = deck::load_text("", "a.toml", {"case.description=\"shot # 1\""}).resolved_toml;

@@ -258,7 +258,8 @@ TEST(WallFilter, TheMeanStressLimitHoldsAfterTheFilter) {
 // The work identity Σ_J f_J · du_J = Σ_I V_I P_I : dF_I with the filter on, on a notched viscoplastic tube
 // that cracks (Fracture.ConjugateGather... without it): the filter changes P after the update, and the stress
 // work books ½ ΔP : dF, so the two works must still agree in every step that rebuilds nothing (without that
-// booking they differ by 9.7e-4 here). Steps that break links are left out, as there.
+// booking they differ by 9.7e-4 here, measured with the branch tie law of sessions before 40). Steps that
+// break links are left out, as there.
 TEST(WallFilter, TheForcesWorkStillEqualsTheStressWork) {
   Sim sim({"tube.length=\"60 mm\"", "tube.ends=\"clamped\"", "notch.z_center=\"30 mm\"",
            "notch.length=\"25.4 mm\"", "notch.depth=\"0.6 mm\"", "notch.width=\"0.3 mm\"",

@@ -507,13 +507,19 @@ std::string without_comment(const std::string& line) {
 // line's annotation), time.end and
 // the [output] table (snapshot fields and interval, checkpoint interval: none of them changes the physics),
 // and [provenance] (a rebuilt binary may continue a run; run_case warns when the git hash differs). One
-// "[section] key = value" line each.
+// "[section] key = value" line each; the blocks of an array of tables are numbered ("[[probe]]#2"), so that
+// each probe's keys are its own.
 std::vector<std::string> restart_identity(const std::string& resolved_toml) {
   std::istringstream in(resolved_toml);
   std::string raw, section;
+  std::map<std::string, int> blocks;
   std::vector<std::string> out;
   while (std::getline(in, raw)) {
     const std::string line = without_comment(raw);
+    if (line.rfind("[[", 0) == 0) {
+      section = fmt::format("{}#{}", line, ++blocks[line]);
+      continue;
+    }
     if (line.rfind('[', 0) == 0) {
       section = line;
       continue;
@@ -560,6 +566,8 @@ std::vector<std::string> restart_changed_keys(const std::string& saved, const st
     else if (it->second != was)
       out.push_back(fmt::format("{}: was{}, now{}", key, was.substr(2), it->second.substr(2)));
   }
+  // A deck may also differ only in the order of its lines (a build that moved a key).
+  if (out.empty()) out.push_back("the same keys and values, in another order");
   return out;
 }
 
