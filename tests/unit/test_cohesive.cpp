@@ -14,7 +14,9 @@
 //    no more than a linear tie unloading to the origin stores, ½ (1 − D) |R| q_max, but the half step of
 //    the force already applied; a branch shorter than q_max is physical and followed to its end; only a call
 //    that gives back is held, so a new tie starts at its full force and a held tie loads again as soon as
-//    its faces part; a restart continues it exactly.
+//    its faces part; a restart continues it exactly;
+//  * the exact unloading ("exact"): bounded, but a held tie opens having taken G_c A, where a bounded one
+//    held at insertion takes G_c A/(1 + q_u/q_c).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -513,4 +515,105 @@ TEST(Cohesive, AHeldTieFromACheckpointWithoutItsHoldIsHeldWhereItIsRestored) {
   const auto up = apply_tie(r, moved(t, q_now + 0.01 * qu));
   for (std::size_t i = 0; i < up.f.size(); ++i)
     EXPECT_NEAR((up.f[i] - 0.01 * (1 - D) * t.force_N[i]).norm(), 0.0, 1e-9 * 100);
+}
+
+namespace {
+
+// Opens the tie from q in steps of q_c/20000 until it opens; its net work then.
+double open_from(CohesiveZones& z, const CohesiveTie& t, double q) {
+  while (!apply_tie(z, moved(t, q += t.q_critical_m / 20000)).opened) {
+  }
+  return t.work_J;
+}
+
+}  // namespace
+
+// A tie held at insertion (its faces close in the first call, as for most ties of the Chao runs) and then
+// opened all the way. Bounded: the spring from the hold h, (q − h)/q_u, meets the line 1 − q/q_c at
+// q* = (q_u + h) q_c/(q_u + q_c), and the tie opens having taken ½ |R| h (the half step) + ½ |R| (q* −
+// h)²/q_u
+// + ½ |R| q_c (1 − q*/q_c)², which for h → 0 is G_c A/(1 + q_u/q_c): 0.909 G_c A at q_u = 0.1 q_c (the
+// median of the opened ties of the shipped 1 in and the regression deck: 0.910 and 0.909). Exact: the line
+// is redrawn where the spring meets it, and the tie opens having taken G_c A, the half step included.
+TEST(Cohesive, AnExactTieHeldAtInsertionOpensHavingTakenItsWholeFractureEnergy) {
+  for (bool exact : {false, true}) {
+    CohesiveZones z(kG, true, exact);
+    z.insert(box_tie());
+    const auto& t = z.ties().front();
+    const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, GcA = kG * t.area_m2;
+    ASSERT_NEAR(qu, 0.1 * qc, 1e-12 * qc);
+    const double h = -qu / 1000;
+    apply_tie(z, moved(t, h));
+    ASSERT_TRUE(t.held);
+    const double w = open_from(z, t, h);
+    EXPECT_FALSE(t.dropped);
+    const double q_star = (qu + h) * qc / (qu + qc);
+    const double bounded = 0.5 * nR * h + 0.5 * nR * (q_star - h) * (q_star - h) / qu +
+                           0.5 * nR * qc * (1 - q_star / qc) * (1 - q_star / qc);
+    if (exact) {
+      EXPECT_NEAR(w, GcA, 1e-4 * GcA) << "the bounded law's " << bounded / GcA << " of G_c A";
+      EXPECT_TRUE(t.line_redrawn);
+      EXPECT_NEAR(z.dissipated_J(), GcA, 1e-12 * GcA);
+    } else {
+      EXPECT_NEAR(w, bounded, 1e-4 * GcA);
+      EXPECT_NEAR(bounded / GcA, 1 / 1.1, 2e-3);
+      EXPECT_FALSE(t.line_redrawn);
+    }
+  }
+}
+
+// Held twice (from D = 0.1, then again after the spring met the line and the tie softened on to D = 0.3),
+// an exact tie still opens having taken G_c A; a bounded one has lost more of it, and a tie that is never
+// held is the same under both laws to the last bit.
+TEST(Cohesive, AnExactTieHeldTwiceStillOpensHavingTakenItsFractureEnergy) {
+  CohesiveZones exact(kG, true, true), bounded(kG, true);
+  exact.insert(long_branch_tie());
+  bounded.insert(long_branch_tie());
+  std::vector<double> w;
+  for (CohesiveZones* z : {&exact, &bounded}) {
+    const auto& t = z->ties().front();
+    const double qc = t.q_critical_m;
+    double q = open_then_hold(*z, t, 0.1);
+    while (t.held) apply_tie(*z, moved(t, q += qc / 20000));  // the spring meets the line
+    sweep(*z, t, q, 0.3 * qc, 4000);
+    q = 0.3 * qc;
+    while (!t.held) apply_tie(*z, moved(t, q -= t.q_unload_m / 4000));
+    w.push_back(open_from(*z, t, q));
+  }
+  const double GcA = kG * exact.ties().front().area_m2;
+  EXPECT_NEAR(w[0], GcA, 1e-4 * GcA);
+  EXPECT_LT(w[1], 0.95 * GcA) << "bounded: " << w[1] / GcA;
+
+  CohesiveZones e2(kG, true, true), b2(kG, true);
+  e2.insert(box_tie());
+  b2.insert(box_tie());
+  for (int k = 1; k <= 2010; ++k) {  // to just past q_c
+    const auto x = moved(e2.ties().front(), 0.0005 * k * e2.ties().front().q_critical_m);
+    const auto fe = apply_tie(e2, x), fb = apply_tie(b2, x);
+    for (std::size_t i = 0; i < x.size(); ++i) ASSERT_EQ(fe.f[i], fb.f[i]);
+  }
+  EXPECT_EQ(e2.ties().front().work_J, b2.ties().front().work_J);
+  EXPECT_TRUE(e2.ties().front().open);
+}
+
+// A checkpoint written while an exact tie is on its redrawn line continues it exactly.
+TEST(Cohesive, AnExactTieOnItsRedrawnLineContinuesExactlyAfterARestart) {
+  CohesiveZones z(kG, true, true);
+  z.insert(box_tie());
+  const auto& t = z.ties().front();
+  const double qc = t.q_critical_m;
+  double q = -t.q_unload_m / 1000;
+  apply_tie(z, moved(t, q));
+  while (t.held) apply_tie(z, moved(t, q += qc / 20000));
+  sweep(z, t, q, 0.5 * qc, 1000);
+  ASSERT_TRUE(t.line_redrawn);
+  StateArchive a;
+  z.save_state(a);
+  CohesiveZones r(kG, true, true);
+  r.restore_state(a, std::vector<double>(8, 1e-6), 1e-8);
+  r.resume_at(moved(t, 0.5 * qc));
+  const auto& u = r.ties().front();
+  EXPECT_TRUE(u.line_redrawn);
+  EXPECT_EQ(u.line_end_m, t.line_end_m);
+  EXPECT_EQ(open_from(r, u, 0.5 * qc), open_from(z, t, 0.5 * qc));
 }

@@ -25,7 +25,7 @@ enum class CorrectedForces { kinematic, conjugate };
 // A cohesive tie's unloading (fracture/cohesive.hpp): the elastic branch of length q_u from the force the
 // tie starts at (branch), or that branch held at no force while following it would take the tie's net
 // work below the ½ |R| q_max it has dissipated (bounded: the second law's floor).
-enum class CohesiveUnloading { branch, bounded };
+enum class CohesiveUnloading { branch, bounded, exact };
 // What a particle's stiffness-to-mass bound is held to by the selective mass scaling (Solid::scale_masses).
 enum class MassScalingBound { own, step };
 enum class GasSolver { particles, finite_volume };

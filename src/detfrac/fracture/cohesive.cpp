@@ -19,6 +19,7 @@ void CohesiveZones::insert(CohesiveTie tie) {
   tie.q_critical_m = 2 * energy_J_m2_ * tie.area_m2 / tie.norm_N;
   tie.q_unload_m = std::max(kUnloadFraction * tie.q_critical_m, tie.q_stable_m);
   tie.q_max_m = 0;
+  tie.line_end_m = tie.q_critical_m;
   active_.push_back(ties_.size());
   ties_.push_back(std::move(tie));
 }
@@ -29,7 +30,23 @@ double CohesiveZones::branch_scale(const CohesiveTie& t, double q) {
   // the last bit.
   const double phi = on_hold_spring(t) ? std::clamp((q - t.q_hold_m) / qu, 0.0, 1.0)
                                        : std::clamp((q - t.q_max_m + qu) / qu, 0.0, 1.0);
-  return (1 - t.q_max_m / t.q_critical_m) * phi;
+  return (1 - damage(t)) * phi;
+}
+
+double CohesiveZones::line_scale_at(const CohesiveTie& t, double q) {
+  if (!t.line_redrawn) return 1 - q / t.q_critical_m;
+  if (!(t.line_end_m > t.line_q_m) || q >= t.line_end_m) return 0.0;
+  return t.line_scale * (t.line_end_m - q) / (t.line_end_m - t.line_q_m);
+}
+
+void CohesiveZones::redraw_line(CohesiveTie& t, double q, double w_J) const {
+  // The line's remaining area ½ s |R| (q_end − q) is what the tie has still to take: G_c A − w.
+  const double s = std::max(line_scale_at(t, q), 0.0);
+  const double rest_J = energy_J_m2_ * t.area_m2 - w_J;
+  t.line_redrawn = true;
+  t.line_q_m = q;
+  t.line_scale = s;
+  t.line_end_m = s > 0 && rest_J > 0 ? q + 2 * rest_J / (s * t.norm_N) : q;  // nothing left: opens here
 }
 
 void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Vector3d>& f,
@@ -43,14 +60,23 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
       // On the spring from a hold (bounded): damage grows only on the softening line, so D stays until the
       // spring (1 − D)(q − q_hold)/q_u meets the line 1 − q/q_c, beyond the old q_max; there both give the
       // same force, and the tie goes on along the line as if it had never been held.
-      if ((1 - t.q_max_m / t.q_critical_m) * (q - t.q_hold_m) / qu >= 1 - q / t.q_critical_m) {
+      if ((1 - damage(t)) * (q - t.q_hold_m) / qu >= line_scale_at(t, q)) {
+        // Exact: the spring, below the line, took less than the line would have, and the tie gave back
+        // down to its floor before the hold; the line from here is redrawn to take what is missing. Its
+        // start is where this call's trapezoid ends, at the line's force.
+        if (exact_) {
+          const double s = std::max(line_scale_at(t, q), 0.0);
+          const double w =
+              t.work_J + (t.prev_known ? 0.5 * (t.scale_prev + s) * t.norm_N * (q - t.q_prev_m) : 0.0);
+          redraw_line(t, q, w);
+        }
         t.q_hold_m = -std::numeric_limits<double>::infinity();
         t.q_max_m = std::max(t.q_max_m, q);
       }
     } else {
       t.q_max_m = std::max(t.q_max_m, q);
     }
-    const double D = t.q_max_m / t.q_critical_m;
+    const double D = damage(t);
     const bool opens = D >= 1;
     // Shut past its unloading branch by a whole critical opening: the faces have moved across the pattern
     // (interpenetrated, or torn out of its plane), where the tie carries nothing, by the law's own length
@@ -132,7 +158,7 @@ double CohesiveZones::branch_potential_J() const {
   double e = 0;
   for (auto k : active_) {
     const auto& t = ties_[k];
-    const double branch = 0.5 * (1 - t.q_max_m / t.q_critical_m) * t.norm_N * t.q_unload_m;
+    const double branch = 0.5 * (1 - damage(t)) * t.norm_N * t.q_unload_m;
     e += bounded_ ? std::min(branch, std::max(t.work_J - t.floor_J, 0.0)) : branch;
   }
   return e;
@@ -148,6 +174,11 @@ double CohesiveZones::dissipated_J() const {
   double e = 0;
   for (const auto& t : ties_) {
     if (t.q_critical_m <= 0) continue;
+    if (t.line_redrawn) {  // G_c A less what the redrawn line has still to take
+      const double s = t.open ? 0.0 : line_scale_at(t, t.q_max_m);
+      e += energy_J_m2_ * t.area_m2 - 0.5 * s * t.norm_N * std::max(t.line_end_m - t.q_max_m, 0.0);
+      continue;
+    }
     const double D = std::min(1.0, t.q_max_m / t.q_critical_m);
     e += t.norm_N * t.q_critical_m * (D - 0.5 * D * D);
   }
@@ -173,14 +204,17 @@ void CohesiveZones::save_state(StateArchive& a) const {
   a.put("cohesive.tie_norm_qc_qmax_area_qu", std::move(scalars), 5);
   a.put("cohesive.tie_links_open", std::move(links), 3);
   a.put_int("cohesive.opened", static_cast<std::int64_t>(opened_));
-  std::vector<double> work, hold, floor;
+  std::vector<double> work, hold, floor, line;
   std::vector<std::int64_t> reported;
   for (const auto& t : ties_) {
     work.push_back(t.work_J);
     hold.push_back(t.q_hold_m);
     floor.push_back(t.floor_J);
-    reported.push_back((t.source_reported ? 1 : 0) + (t.held ? 2 : 0));  // bit 1: on the spring from a hold
+    line.insert(line.end(), {t.line_q_m, t.line_scale, t.line_end_m});
+    // bit 1: on the spring from a hold; bit 2: the line redrawn (exact)
+    reported.push_back((t.source_reported ? 1 : 0) + (t.held ? 2 : 0) + (t.line_redrawn ? 4 : 0));
   }
+  a.put("cohesive.tie_line_q_scale_end", std::move(line), 3);
   a.put("cohesive.tie_work_J", std::move(work));
   a.put("cohesive.tie_hold_m", std::move(hold));
   a.put("cohesive.tie_floor_J", std::move(floor));
@@ -258,7 +292,9 @@ void CohesiveZones::restore_state(const StateArchive& a, const std::vector<doubl
       ties_[d].work_J = (*work)[d];
       ties_[d].source_reported = ((*reported)[d] & 1) != 0;
       ties_[d].held = ((*reported)[d] & 2) != 0;
+      ties_[d].line_redrawn = ((*reported)[d] & 4) != 0;
     }
+    ties_[d].line_end_m = ties_[d].q_critical_m;
   }
   // Checkpoints before 511d9fa have the held flag and no hold: resume_at puts it at the restored q. Before
   // session 39's last change they have no floor either: it is ½ |R| q_max, a tie's floor had it only
@@ -275,6 +311,15 @@ void CohesiveZones::restore_state(const StateArchive& a, const std::vector<doubl
   } else {
     for (auto& t : ties_)
       if (t.held) t.q_hold_m = std::numeric_limits<double>::quiet_NaN();
+  }
+  // Checkpoints before session 41 have no redrawn lines: every tie is on the line it was inserted with.
+  if (a.has("cohesive.tie_line_q_scale_end")) {
+    const auto& line = a.get<double>("cohesive.tie_line_q_scale_end", 3, T);
+    for (std::size_t d = 0; d < T; ++d) {
+      ties_[d].line_q_m = line[3 * d];
+      ties_[d].line_scale = line[3 * d + 1];
+      ties_[d].line_end_m = line[3 * d + 2];
+    }
   }
   returned_J_ = a.has("cohesive.returned_J") ? a.get_scalar("cohesive.returned_J") : 0.0;
   sources_.clear();

@@ -77,6 +77,14 @@ struct CohesiveTie {
   // softening line less the ½ (1 − D) |R| q_max an unloading to the origin would return from there (for a
   // tie that only softened, its dissipation ½ |R| q_max, to the trapezoids' rounding).
   double floor_J = 0;
+  // Exact (fracture.cohesive_unloading = "exact"): the softening line, s = line_scale (line_end − q) /
+  // (line_end − line_q), from (line_q, line_scale) to zero force at line_end; at insertion (0, 1) to q_c,
+  // and then these are not read. Where a held tie's spring meets the line, the line is redrawn from there to
+  // the end at which the tie has taken exactly G_c A when it opens: what it gave back before the hold, and
+  // what the spring, lower than the line, did not take, are taken again on the way out (a bounded tie held
+  // once opens having taken less: 1/(1 + q_u/q_c) of G_c A, 0.91, for one held at insertion).
+  double line_q_m = 0, line_scale = 1, line_end_m = 0;
+  bool line_redrawn = false;
   bool prev_known = true;        // false after restore_state until resume_at
   bool source_reported = false;  // its net work fell below −G_c A (see CohesiveZones::take_sources)
 };
@@ -94,9 +102,12 @@ class CohesiveZones {
   // leapfrog has already applied, ½ s_prev |R| |Δq|, in the call where it is held; on the spring, no more
   // than it took since the hold, but for the leapfrog's error where the force's slope changes (at most
   // (ω Δt)²/4 of the faces' kinetic energy per crossing).
-  explicit CohesiveZones(double energy_J_m2, bool bounded = false)
-      : energy_J_m2_(energy_J_m2), bounded_(bounded) {}
+  // exact (implies bounded): a held tie's line is redrawn where its spring meets it, so that every tie that
+  // opens by softening has taken G_c A (CohesiveTie::line_redrawn).
+  explicit CohesiveZones(double energy_J_m2, bool bounded = false, bool exact = false)
+      : energy_J_m2_(energy_J_m2), bounded_(bounded || exact), exact_(exact) {}
   bool bounded() const { return bounded_; }
+  bool exact() const { return exact_; }
   double energy_J_m2() const { return energy_J_m2_; }
 
   // A tie for one crack disc. Forces of (nearly) zero norm make no tie.
@@ -139,7 +150,7 @@ class CohesiveZones {
 
  private:
   double energy_J_m2_;
-  bool bounded_ = false;
+  bool bounded_ = false, exact_ = false;
   std::vector<CohesiveTie> ties_;
   std::vector<std::size_t> active_;  // ties not yet open
   std::size_t opened_ = 0, dropped_ = 0;
@@ -147,6 +158,14 @@ class CohesiveZones {
   void book_work(CohesiveTie& t, double q, double scale);
   // s = (1 − D) φ(q) on the softening line and its unloading branch, D = q_max/q_c.
   static double branch_scale(const CohesiveTie& t, double q);
+  // The softening line's s at q: 1 − q/q_c, or the redrawn line (exact); never below zero on a redrawn one.
+  static double line_scale_at(const CohesiveTie& t, double q);
+  // D = 1 − the line's s at q_max: q_max/q_c until the line is redrawn.
+  static double damage(const CohesiveTie& t) {
+    return t.line_redrawn ? 1 - line_scale_at(t, t.q_max_m) : t.q_max_m / t.q_critical_m;
+  }
+  // Redraws t's line from (q, its s there) so that the tie's work, w_J at q, reaches G_c A at its end.
+  void redraw_line(CohesiveTie& t, double q, double w_J) const;
   // The hold lies above the branch's own foot q_max − q_u: the tie is on the spring from its hold (held).
   static bool on_hold_spring(const CohesiveTie& t) { return t.q_hold_m > t.q_max_m - t.q_unload_m; }
   // ½ |R| q_max: what a linear tie softened to q_max has dissipated for good, whatever way it unloads; the
