@@ -528,7 +528,7 @@ double open_from(CohesiveZones& z, const CohesiveTie& t, double q) {
 
 }  // namespace
 
-// A tie held at insertion (its faces close in the first call, as for most ties of the Chao runs) and then
+// A tie held at insertion (its faces close in the first call, as for half the ties of the Chao runs) and then
 // opened all the way. Bounded: the spring from the hold h, (q − h)/q_u, meets the line 1 − q/q_c at
 // q* = (q_u + h) q_c/(q_u + q_c), and the tie opens having taken ½ |R| h (the half step) + ½ |R| (q* −
 // h)²/q_u

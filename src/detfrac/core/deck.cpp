@@ -499,7 +499,7 @@ std::vector<KeySpec> build_schema() {
       "of force already applied); a held tie reloads from zero force at the opening where it was held, as a "
       "spring of the branch's stiffness that keeps its damage until it meets the softening line. The spring "
       "lies below the line, so a tie held and reloaded opens having taken less than G_c A (1/(1 + q_u/q_c), "
-      "0.91 of it, for one held at insertion, as most are: docs/validation.md \"Session 41\"). exact: "
+      "0.91 of it, for one held at insertion, as half the ties of a Chao run are: docs/validation.md \"Session 41\"). exact: "
       "bounded, and where the spring meets the line the line is redrawn from there to the end at which the "
       "tie has taken exactly G_c A. "
       "Reported per run as `fracture.cohesive.returned_J`. bounded is the default from session 40 (its "
