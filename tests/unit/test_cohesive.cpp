@@ -534,7 +534,12 @@ double open_from(CohesiveZones& z, const CohesiveTie& t, double q) {
 // h)²/q_u
 // + ½ |R| q_c (1 − q*/q_c)², which for h → 0 is G_c A/(1 + q_u/q_c): 0.909 G_c A at q_u = 0.1 q_c (the
 // median of the opened ties of the shipped 1 in and the regression deck: 0.910 and 0.909). Exact: the line
-// is redrawn where the spring meets it, and the tie opens having taken G_c A, the half step included.
+// is redrawn from the call q_l where the spring is found past it, with s_l = 1 − q_l/q_c, to
+// q_end = q_l + 2 (G_c A − W_l)/(s_l |R|), W_l = ½ |R| h + ½ |R| (q_l − h)²/q_u (the half step and the
+// spring), which for h → 0 is q_c + q_u; the tie opens there having taken G_c A. The trapezoids are exact
+// but in the calls that straddle a kink (≈ |R| Δq²/q_u, 1e-8 G_c A at Δq = q_c/20000), so the figures are
+// held to 1e-8 of G_c A, well below the half step (1e-4) and this call's trapezoid (0.9e-4), which a
+// redraw that left either out would miss by.
 TEST(Cohesive, AnExactTieHeldAtInsertionOpensHavingTakenItsWholeFractureEnergy) {
   for (bool exact : {false, true}) {
     CohesiveZones z(kG, true, exact);
@@ -545,26 +550,36 @@ TEST(Cohesive, AnExactTieHeldAtInsertionOpensHavingTakenItsWholeFractureEnergy) 
     const double h = -qu / 1000;
     apply_tie(z, moved(t, h));
     ASSERT_TRUE(t.held);
-    const double w = open_from(z, t, h);
+    double q = h;
+    while (t.held) apply_tie(z, moved(t, q += qc / 20000));
+    if (exact) {
+      ASSERT_TRUE(t.line_redrawn);
+      const double ql = t.line_q_m, wl = 0.5 * nR * h + 0.5 * nR * (ql - h) * (ql - h) / qu;
+      EXPECT_NEAR(ql, q, 1e-12 * qc);
+      EXPECT_NEAR(t.line_scale, 1 - ql / qc, 1e-12);
+      EXPECT_NEAR(t.line_end_m, ql + 2 * (GcA - wl) / ((1 - ql / qc) * nR), 1e-6 * qc);
+      EXPECT_NEAR(t.line_end_m, qc + qu, 2e-3 * qc) << "h → 0: q_c + q_u";
+    }
+    const double w = open_from(z, t, q);
     EXPECT_FALSE(t.dropped);
     const double q_star = (qu + h) * qc / (qu + qc);
     const double bounded = 0.5 * nR * h + 0.5 * nR * (q_star - h) * (q_star - h) / qu +
                            0.5 * nR * qc * (1 - q_star / qc) * (1 - q_star / qc);
     if (exact) {
-      EXPECT_NEAR(w, GcA, 1e-4 * GcA) << "the bounded law's " << bounded / GcA << " of G_c A";
-      EXPECT_TRUE(t.line_redrawn);
-      EXPECT_NEAR(z.dissipated_J(), GcA, 1e-12 * GcA);
+      EXPECT_NEAR(w, GcA, 1e-8 * GcA) << "the bounded law's " << bounded / GcA << " of G_c A";
     } else {
-      EXPECT_NEAR(w, bounded, 1e-4 * GcA);
+      EXPECT_NEAR(w, bounded, 1e-8 * GcA);
       EXPECT_NEAR(bounded / GcA, 1 / 1.1, 2e-3);
       EXPECT_FALSE(t.line_redrawn);
     }
+    EXPECT_NEAR(z.dissipated_J(), GcA, 1e-12 * GcA) << "opened by softening: the whole line behind it";
   }
 }
 
-// Held twice (from D = 0.1, then again after the spring met the line and the tie softened on to D = 0.3),
-// an exact tie still opens having taken G_c A; a bounded one has lost more of it, and a tie that is never
-// held is the same under both laws to the last bit.
+// Held twice: from D = 0.1 (q_u = 3 q_c, so the spring meets the line near 0.78 q_c), then, softened on by
+// 0.02 q_c, again. An exact tie still opens having taken G_c A (to 1e-8, as above), with its line redrawn
+// twice, and a bounded one short of it. A tie that is shut and opened again without a hold (its branch
+// shorter than q_max) is the same under both laws to the last bit, force for force.
 TEST(Cohesive, AnExactTieHeldTwiceStillOpensHavingTakenItsFractureEnergy) {
   CohesiveZones exact(kG, true, true), bounded(kG, true);
   exact.insert(long_branch_tie());
@@ -572,28 +587,44 @@ TEST(Cohesive, AnExactTieHeldTwiceStillOpensHavingTakenItsFractureEnergy) {
   std::vector<double> w;
   for (CohesiveZones* z : {&exact, &bounded}) {
     const auto& t = z->ties().front();
-    const double qc = t.q_critical_m;
+    const double qc = t.q_critical_m, qu = t.q_unload_m;
     double q = open_then_hold(*z, t, 0.1);
     while (t.held) apply_tie(*z, moved(t, q += qc / 20000));  // the spring meets the line
-    sweep(*z, t, q, 0.3 * qc, 4000);
-    q = 0.3 * qc;
-    while (!t.held) apply_tie(*z, moved(t, q -= t.q_unload_m / 4000));
+    const double first_line_q = t.line_q_m;
+    EXPECT_EQ(t.line_redrawn, z == &exact);
+    const double q_soft = q + 0.02 * qc;
+    sweep(*z, t, q, q_soft, 400);
+    q = q_soft;
+    for (int k = 0; k < 40000 && !t.held; ++k) apply_tie(*z, moved(t, q -= qu / 4000));
+    ASSERT_TRUE(t.held) << "held again";
+    ASSERT_FALSE(t.open);
     w.push_back(open_from(*z, t, q));
+    if (z == &exact) {
+      EXPECT_GT(t.line_q_m, first_line_q) << "redrawn a second time";
+    }
   }
   const double GcA = kG * exact.ties().front().area_m2;
-  EXPECT_NEAR(w[0], GcA, 1e-4 * GcA);
+  EXPECT_NEAR(w[0], GcA, 1e-8 * GcA);
   EXPECT_LT(w[1], 0.95 * GcA) << "bounded: " << w[1] / GcA;
 
   CohesiveZones e2(kG, true, true), b2(kG, true);
   e2.insert(box_tie());
   b2.insert(box_tie());
-  for (int k = 1; k <= 2010; ++k) {  // to just past q_c
-    const auto x = moved(e2.ties().front(), 0.0005 * k * e2.ties().front().q_critical_m);
+  const auto& te = e2.ties().front();
+  const double qc = te.q_critical_m, qu = te.q_unload_m;
+  std::vector<double> path;
+  for (int k = 1; k <= 600; ++k) path.push_back(0.3 * qc * k / 600);             // soften to D = 0.3
+  for (int k = 1; k <= 500; ++k) path.push_back(0.3 * qc - 0.5 * qu * k / 500);  // half way down the branch
+  for (int k = 1; k <= 3000; ++k) path.push_back(0.3 * qc - 0.5 * qu + 0.8 * qc * k / 3000);  // past q_c
+  for (double qk : path) {
+    const auto x = moved(te, qk);
     const auto fe = apply_tie(e2, x), fb = apply_tie(b2, x);
     for (std::size_t i = 0; i < x.size(); ++i) ASSERT_EQ(fe.f[i], fb.f[i]);
+    ASSERT_FALSE(b2.ties().front().held) << "a branch shorter than q_max is followed, not held";
   }
-  EXPECT_EQ(e2.ties().front().work_J, b2.ties().front().work_J);
-  EXPECT_TRUE(e2.ties().front().open);
+  EXPECT_EQ(te.work_J, b2.ties().front().work_J);
+  EXPECT_TRUE(te.open);
+  EXPECT_FALSE(te.line_redrawn);
 }
 
 // A checkpoint written while an exact tie is on its redrawn line continues it exactly.
@@ -616,4 +647,26 @@ TEST(Cohesive, AnExactTieOnItsRedrawnLineContinuesExactlyAfterARestart) {
   EXPECT_TRUE(u.line_redrawn);
   EXPECT_EQ(u.line_end_m, t.line_end_m);
   EXPECT_EQ(open_from(r, u, 0.5 * qc), open_from(z, t, 0.5 * qc));
+}
+
+// The dissipation booked for an exact tie on a redrawn line is G_c A less the line's area still ahead, which
+// is its net work there; dropped from there (shut past its branch by a whole q_c) it keeps that, not G_c A
+// (review: counting every open redrawn tie as fully softened booked 1.0 G_c A for a tie that had taken 0.19
+// of it).
+TEST(Cohesive, AnExactTieDroppedAfterItsRedrawKeepsOnlyWhatItDissipated) {
+  CohesiveZones z(kG, true, true);
+  z.insert(box_tie());
+  const auto& t = z.ties().front();
+  const double qc = t.q_critical_m, qu = t.q_unload_m, GcA = kG * t.area_m2;
+  double q = -qu / 1000;
+  apply_tie(z, moved(t, q));
+  while (t.held) apply_tie(z, moved(t, q += qc / 20000));
+  sweep(z, t, q, 0.2 * qc, 2000);
+  ASSERT_TRUE(t.line_redrawn);
+  const double w_line = t.work_J;
+  EXPECT_NEAR(z.dissipated_J(), w_line, 1e-8 * GcA) << "on the line: its net work";
+  EXPECT_LT(w_line, 0.3 * GcA);
+  for (int k = 0; k < 100000 && !t.open; ++k) apply_tie(z, moved(t, 0.2 * qc - (k + 1) * qc / 2000));
+  ASSERT_TRUE(t.dropped);
+  EXPECT_NEAR(z.dissipated_J(), w_line, 1e-8 * GcA) << "dropped: the line behind it, not G_c A";
 }

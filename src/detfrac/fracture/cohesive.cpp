@@ -58,8 +58,9 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     const double qu = t.q_unload_m;
     if (on_hold_spring(t)) {
       // On the spring from a hold (bounded): damage grows only on the softening line, so D stays until the
-      // spring (1 − D)(q − q_hold)/q_u meets the line 1 − q/q_c, beyond the old q_max; there both give the
-      // same force, and the tie goes on along the line as if it had never been held.
+      // spring (1 − D)(q − q_hold)/q_u meets the line (1 − q/q_c, or a line redrawn before), beyond the old
+      // q_max; there both give the same force, and the tie goes on along the line (bounded: as if it had
+      // never been held; exact: along the line redrawn from there).
       if ((1 - damage(t)) * (q - t.q_hold_m) / qu >= line_scale_at(t, q)) {
         // Exact: the spring, below the line, took less than the line would have, and the tie gave back
         // down to its floor before the hold; the line from here is redrawn to take what is missing. Its
@@ -175,7 +176,7 @@ double CohesiveZones::dissipated_J() const {
   for (const auto& t : ties_) {
     if (t.q_critical_m <= 0) continue;
     if (t.line_redrawn) {  // G_c A less what the redrawn line has still to take
-      const double s = t.open ? 0.0 : line_scale_at(t, t.q_max_m);
+      const double s = line_scale_at(t, t.q_max_m);  // 0 for one opened by softening, not for a dropped one
       e += energy_J_m2_ * t.area_m2 - 0.5 * s * t.norm_N * std::max(t.line_end_m - t.q_max_m, 0.0);
       continue;
     }

@@ -122,7 +122,9 @@ class CohesiveZones {
   std::size_t opened() const { return opened_; }  // dropped ones included
   std::size_t dropped() const { return dropped_; }
   // Energy dissipated by the softening so far: Σ |R| q_c (D − D²/2) (the elastic unloading branch stores
-  // and returns energy; it is not counted here).
+  // and returns energy; it is not counted here); for a redrawn line (exact), G_c A less the line's area
+  // still ahead, which is the tie's net work there. So under exact it can fall where a held tie's line is
+  // redrawn: until then the held tie is counted on its old line, with what it gave back before the hold.
   double dissipated_J() const;
   // The energy the ties gave back to the particles: the sum of the negative parts of their work per call.
   // A tie starts at the full force R at q = 0 on an unloading branch of length q_u, so one whose faces close
@@ -156,7 +158,7 @@ class CohesiveZones {
   std::size_t opened_ = 0, dropped_ = 0;
   // Adds the trapezoid work since the last call to the tie's and to returned_J_ (see CohesiveTie::work_J).
   void book_work(CohesiveTie& t, double q, double scale);
-  // s = (1 − D) φ(q) on the softening line and its unloading branch, D = q_max/q_c.
+  // s = (1 − D) φ(q) on the softening line and its unloading branch, D = damage(t).
   static double branch_scale(const CohesiveTie& t, double q);
   // The softening line's s at q: 1 − q/q_c, or the redrawn line (exact); never below zero on a redrawn one.
   static double line_scale_at(const CohesiveTie& t, double q);
