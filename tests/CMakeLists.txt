@@ -67,6 +67,11 @@ add_test(NAME wall_mode_synthetic
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_wall_mode.py)
 set_tests_properties(wall_mode_synthetic PROPERTIES LABELS unit)
 
+# The per-tie work against G_c A of tie_energy.py on a synthetic checkpoint (session 41).
+add_test(NAME tie_energy_synthetic
+  COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tie_energy.py)
+set_tests_properties(tie_energy_synthetic PROPERTIES LABELS unit)
+
 add_test(NAME ligament_history_synthetic
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ligament_history.py)
 set_tests_properties(ligament_history_synthetic PROPERTIES LABELS unit)
