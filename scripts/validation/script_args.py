@@ -1,5 +1,6 @@
 """script_args.py — the command line shared by the validation scripts that read several run folders
-(mean_stress.py, wall_mode.py, energy_budget.py, tie_energy.py): the run folders, --markdown, and each script's own options.
+(mean_stress.py, wall_mode.py, energy_budget.py, tie_energy.py): the run folders, --markdown, and each script's
+own options.
 
 Built on argparse, so a bad option or value exits with status 2 and a message that names it and the usage,
 as the code's own command line does (DESIGN.md, exit codes); --help prints the script's docstring.
