@@ -175,8 +175,10 @@ double CohesiveZones::dissipated_J() const {
   double e = 0;
   for (const auto& t : ties_) {
     if (t.q_critical_m <= 0) continue;
-    if (t.line_redrawn) {  // G_c A less what the redrawn line has still to take
-      const double s = line_scale_at(t, t.q_max_m);  // 0 for one opened by softening, not for a dropped one
+    if (t.line_redrawn) {
+      // G_c A less what the redrawn line has still to take: s is 0 for a tie opened by softening, not for a
+      // dropped one.
+      const double s = line_scale_at(t, t.q_max_m);
       e += energy_J_m2_ * t.area_m2 - 0.5 * s * t.norm_N * std::max(t.line_end_m - t.q_max_m, 0.0);
       continue;
     }
