@@ -39,9 +39,8 @@ double CohesiveZones::line_scale_at(const CohesiveTie& t, double q) {
   return t.line_scale * (t.line_end_m - q) / (t.line_end_m - t.line_q_m);
 }
 
-void CohesiveZones::redraw_line(CohesiveTie& t, double q, double w_J) const {
+void CohesiveZones::redraw_line(CohesiveTie& t, double q, double s, double w_J) const {
   // The line's remaining area ½ s |R| (q_end − q) is what the tie has still to take: G_c A − w.
-  const double s = std::max(line_scale_at(t, q), 0.0);
   const double rest_J = energy_J_m2_ * t.area_m2 - w_J;
   t.line_redrawn = true;
   t.line_q_m = q;
@@ -69,7 +68,7 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
           const double s = std::max(line_scale_at(t, q), 0.0);
           const double w =
               t.work_J + (t.prev_known ? 0.5 * (t.scale_prev + s) * t.norm_N * (q - t.q_prev_m) : 0.0);
-          redraw_line(t, q, w);
+          redraw_line(t, q, s, w);
         }
         t.q_hold_m = -std::numeric_limits<double>::infinity();
         t.q_max_m = std::max(t.q_max_m, q);

@@ -107,7 +107,6 @@ class CohesiveZones {
   explicit CohesiveZones(double energy_J_m2, bool bounded = false, bool exact = false)
       : energy_J_m2_(energy_J_m2), bounded_(bounded || exact), exact_(exact) {}
   bool bounded() const { return bounded_; }
-  bool exact() const { return exact_; }
   double energy_J_m2() const { return energy_J_m2_; }
 
   // A tie for one crack disc. Forces of (nearly) zero norm make no tie.
@@ -166,8 +165,8 @@ class CohesiveZones {
   static double damage(const CohesiveTie& t) {
     return t.line_redrawn ? 1 - line_scale_at(t, t.q_max_m) : t.q_max_m / t.q_critical_m;
   }
-  // Redraws t's line from (q, its s there) so that the tie's work, w_J at q, reaches G_c A at its end.
-  void redraw_line(CohesiveTie& t, double q, double w_J) const;
+  // Redraws t's line from (q, s) so that the tie's work, w_J at q, reaches G_c A at its end.
+  void redraw_line(CohesiveTie& t, double q, double s, double w_J) const;
   // The hold lies above the branch's own foot q_max − q_u: the tie is on the spring from its hold (held).
   static bool on_hold_spring(const CohesiveTie& t) { return t.q_hold_m > t.q_max_m - t.q_unload_m; }
   // ½ |R| q_max: what a linear tie softened to q_max has dissipated for good, whatever way it unloads; the
