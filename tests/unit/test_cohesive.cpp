@@ -82,7 +82,7 @@ const double kG = 12e3;  // J/m^2
 }  // namespace
 
 TEST(Cohesive, ATranslationNeitherOpensNorClosesATie) {
-  CohesiveZones z(kG);
+  CohesiveZones z(kG, CohesiveUnloading::branch);
   z.insert(box_tie());
   const auto& t = z.ties().front();
   const auto a = apply_tie(z, moved(t, 0.0, Eigen::Vector3d(4e-3, -2e-3, 7e-3)));
@@ -93,7 +93,7 @@ TEST(Cohesive, ATranslationNeitherOpensNorClosesATie) {
 }
 
 TEST(Cohesive, OpeningSoftensLinearlyAndOpensAtTheCriticalOpening) {
-  CohesiveZones z(kG);
+  CohesiveZones z(kG, CohesiveUnloading::branch);
   z.insert(box_tie());
   const auto& t = z.ties().front();
   // q_c = 2 G_c A / |R|: the work to open the tie, ½ |R| q_c, is G_c A.
@@ -109,7 +109,7 @@ TEST(Cohesive, OpeningSoftensLinearlyAndOpensAtTheCriticalOpening) {
 
 TEST(Cohesive, ATieShutByACriticalOpeningPastItsUnloadingBranchIsDropped) {
   for (double past : {0.99, 1.01}) {
-    CohesiveZones z(kG);
+    CohesiveZones z(kG, CohesiveUnloading::branch);
     z.insert(box_tie());
     const auto& t = z.ties().front();
     const double qc = t.q_critical_m, qu = t.q_unload_m;
@@ -136,7 +136,7 @@ void sweep(CohesiveZones& z, const CohesiveTie& t, double q_from, double q_to, i
 }  // namespace
 
 TEST(Cohesive, ATieShutFromFullForceGivesBackHalfItsForceTimesTheUnloadingLength) {
-  CohesiveZones z(kG);
+  CohesiveZones z(kG, CohesiveUnloading::branch);
   z.insert(box_tie());
   const auto& t = z.ties().front();
   const double nR = t.norm_N, qu = t.q_unload_m;
@@ -152,7 +152,7 @@ TEST(Cohesive, ATieShutFromFullForceGivesBackHalfItsForceTimesTheUnloadingLength
 }
 
 TEST(Cohesive, OpenedThenShutTheTieKeepsWhatItDissipatedLessWhatTheBranchGivesBack) {
-  CohesiveZones z(kG);
+  CohesiveZones z(kG, CohesiveUnloading::branch);
   z.insert(box_tie());
   const auto& t = z.ties().front();
   const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.3;
@@ -165,7 +165,7 @@ TEST(Cohesive, OpenedThenShutTheTieKeepsWhatItDissipatedLessWhatTheBranchGivesBa
 }
 
 TEST(Cohesive, ATieWhoseBranchGivesBackMoreThanItsFractureEnergyIsReportedOnce) {
-  CohesiveZones z(kG);
+  CohesiveZones z(kG, CohesiveUnloading::branch);
   auto tie = box_tie();
   const double nR = std::sqrt(8.0) * 100.0, qc = 2 * kG * tie.area_m2 / nR;
   tie.q_stable_m = 3 * qc;  // ½ |R| q_u = 3 G_c A
@@ -183,7 +183,7 @@ TEST(Cohesive, ATieWhoseBranchGivesBackMoreThanItsFractureEnergyIsReportedOnce) 
 }
 
 TEST(Cohesive, ABoundedTieShutFromFullForceGivesBackOnlyTheHalfStepAlreadyApplied) {
-  CohesiveZones z(kG, true);
+  CohesiveZones z(kG, CohesiveUnloading::bounded);
   z.insert(box_tie());
   const auto& t = z.ties().front();
   const double nR = t.norm_N, qu = t.q_unload_m;
@@ -214,7 +214,7 @@ CohesiveZones restored_without(const CohesiveZones& z, std::initializer_list<con
   StateArchive a;
   z.save_state(a);
   for (const char* k : drop) a.erase(k);
-  CohesiveZones r(kG, true);
+  CohesiveZones r(kG, CohesiveUnloading::bounded);
   r.restore_state(a, std::vector<double>(8, 1e-6), 1e-8);
   return r;
 }
@@ -231,7 +231,7 @@ double open_then_hold(CohesiveZones& z, const CohesiveTie& t, double D) {
 }  // namespace
 
 TEST(Cohesive, ABoundedTieFollowsTheBranchWhileItsWorkLastsThenCarriesNothingAndLoadsAgain) {
-  CohesiveZones bounded(kG, true), branch(kG);
+  CohesiveZones bounded(kG, CohesiveUnloading::bounded), branch(kG, CohesiveUnloading::branch);
   bounded.insert(long_branch_tie());
   branch.insert(long_branch_tie());
   const auto& t = bounded.ties().front();
@@ -287,7 +287,7 @@ TEST(Cohesive, ABoundedTieFollowsTheBranchWhileItsWorkLastsThenCarriesNothingAnd
 // physical path, which the bounded law follows force for force, past its foot too (where both carry
 // nothing), ending 0.01 |R| q_c above its floor.
 TEST(Cohesive, ABoundedTieWhoseBranchIsShorterThanItsOpeningIsTheBranch) {
-  CohesiveZones bounded(kG, true), branch(kG);
+  CohesiveZones bounded(kG, CohesiveUnloading::bounded), branch(kG, CohesiveUnloading::branch);
   auto tie = box_tie();
   tie.q_stable_m = 0.55 * 2 * kG * tie.area_m2 / (std::sqrt(8.0) * 100.0);
   bounded.insert(tie);
@@ -319,7 +319,7 @@ TEST(Cohesive, ABoundedTieWhoseBranchIsShorterThanItsOpeningIsTheBranch) {
 // held: the new tie carries its full force, and a held tie whose faces part, however slowly, loads at once.
 TEST(Cohesive, ABoundedTieIsHeldOnlyInACallThatGivesBack) {
   {
-    CohesiveZones z(kG, true);
+    CohesiveZones z(kG, CohesiveUnloading::bounded);
     auto tie = box_tie();
     tie.work_J = -1e-9;  // faces closing during the insertion step
     z.insert(tie);
@@ -329,7 +329,7 @@ TEST(Cohesive, ABoundedTieIsHeldOnlyInACallThatGivesBack) {
     for (std::size_t k = 0; k < a.f.size(); ++k) EXPECT_EQ((a.f[k] - t.force_N[k]).norm(), 0.0) << k;
   }
   // A new tie whose faces close in its first call: held, its net work the half step below zero.
-  CohesiveZones z(kG, true);
+  CohesiveZones z(kG, CohesiveUnloading::bounded);
   z.insert(box_tie());
   const auto& t = z.ties().front();
   const double qu = t.q_unload_m, q_shut = -0.01 * qu;
@@ -358,7 +358,7 @@ TEST(Cohesive, ABoundedTieIsHeldOnlyInACallThatGivesBack) {
 }
 
 TEST(Cohesive, ABoundedTieHeldAtACheckpointContinuesExactlyAfterTheRestart) {
-  CohesiveZones z(kG, true);
+  CohesiveZones z(kG, CohesiveUnloading::bounded);
   z.insert(long_branch_tie());
   const auto& t = z.ties().front();
   const double qc = t.q_critical_m, qu = t.q_unload_m;
@@ -368,7 +368,7 @@ TEST(Cohesive, ABoundedTieHeldAtACheckpointContinuesExactlyAfterTheRestart) {
   StateArchive a;
   z.save_state(a);
   const std::vector<double> mass(8, 1e-6);
-  CohesiveZones r(kG, true);
+  CohesiveZones r(kG, CohesiveUnloading::bounded);
   r.restore_state(a, mass, 1e-8);
   const double q_now = 0.1 * qc - 0.5 * qu;
   r.resume_at(moved(t, q_now));
@@ -395,7 +395,7 @@ TEST(Cohesive, ABoundedTieHeldAtACheckpointContinuesExactlyAfterTheRestart) {
 // |R| q_c (D − D²/2) as if it had given nothing back (the least it can have booked at that q_max on a
 // branch-free path), not zero, which would leave it below the bounded floor ½ |R| q_max and hold it at once.
 TEST(Cohesive, ATieFromACheckpointWithoutItsWorkTakesTheSofteningsWork) {
-  CohesiveZones z(kG, true);
+  CohesiveZones z(kG, CohesiveUnloading::bounded);
   z.insert(box_tie());
   const auto& t = z.ties().front();
   const double nR = t.norm_N, qc = t.q_critical_m, D = 0.3;
@@ -414,7 +414,7 @@ TEST(Cohesive, ATieFromACheckpointWithoutItsWorkTakesTheSofteningsWork) {
 // faces round at up to that speed: here 10 times v0, a hundredfold kinetic energy, from nothing (the source
 // ties of session 39's first floored runs). The step is the stability limit's ω Δt = 0.5 of the branch.
 TEST(Cohesive, AHeldTieNudgedOpenReturnsNoMoreThanTheKineticEnergyItWasGiven) {
-  CohesiveZones z(kG, true);
+  CohesiveZones z(kG, CohesiveUnloading::bounded);
   z.insert(long_branch_tie());
   const auto& t = z.ties().front();
   const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.1;
@@ -459,7 +459,7 @@ TEST(Cohesive, AHeldTieNudgedOpenReturnsNoMoreThanTheKineticEnergyItWasGiven) {
 // way out, but for what it gave back before the hold. (Letting D grow on the spring opened it at q_c having
 // taken a fifth of that: review of 511d9fa.)
 TEST(Cohesive, AHeldTieOpenedAllTheWayMeetsTheSofteningLineAndOpensAtTheCriticalOpening) {
-  CohesiveZones z(kG, true);
+  CohesiveZones z(kG, CohesiveUnloading::bounded);
   z.insert(long_branch_tie());
   const auto& t = z.ties().front();
   const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.1;
@@ -497,7 +497,7 @@ TEST(Cohesive, AHeldTieOpenedAllTheWayMeetsTheSofteningLineAndOpensAtTheCritical
 // the held flag. Restored, the tie's hold is put at the restored opening (no force below it, the spring
 // above) and its floor at ½ |R| q_max.
 TEST(Cohesive, AHeldTieFromACheckpointWithoutItsHoldIsHeldWhereItIsRestored) {
-  CohesiveZones z(kG, true);
+  CohesiveZones z(kG, CohesiveUnloading::bounded);
   z.insert(long_branch_tie());
   const auto& t = z.ties().front();
   const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, D = 0.1;
@@ -542,7 +542,7 @@ double open_from(CohesiveZones& z, const CohesiveTie& t, double q) {
 // redraw that left either out would miss by.
 TEST(Cohesive, AnExactTieHeldAtInsertionOpensHavingTakenItsWholeFractureEnergy) {
   for (bool exact : {false, true}) {
-    CohesiveZones z(kG, true, exact);
+    CohesiveZones z(kG, exact ? CohesiveUnloading::exact : CohesiveUnloading::bounded);
     z.insert(box_tie());
     const auto& t = z.ties().front();
     const double nR = t.norm_N, qc = t.q_critical_m, qu = t.q_unload_m, GcA = kG * t.area_m2;
@@ -581,7 +581,7 @@ TEST(Cohesive, AnExactTieHeldAtInsertionOpensHavingTakenItsWholeFractureEnergy) 
 // twice, and a bounded one short of it. A tie that is shut and opened again without a hold (its branch
 // shorter than q_max) is the same under both laws to the last bit, force for force.
 TEST(Cohesive, AnExactTieHeldTwiceStillOpensHavingTakenItsFractureEnergy) {
-  CohesiveZones exact(kG, true, true), bounded(kG, true);
+  CohesiveZones exact(kG, CohesiveUnloading::exact), bounded(kG, CohesiveUnloading::bounded);
   exact.insert(long_branch_tie());
   bounded.insert(long_branch_tie());
   std::vector<double> w;
@@ -607,7 +607,7 @@ TEST(Cohesive, AnExactTieHeldTwiceStillOpensHavingTakenItsFractureEnergy) {
   EXPECT_NEAR(w[0], GcA, 1e-8 * GcA);
   EXPECT_LT(w[1], 0.95 * GcA) << "bounded: " << w[1] / GcA;
 
-  CohesiveZones e2(kG, true, true), b2(kG, true);
+  CohesiveZones e2(kG, CohesiveUnloading::exact), b2(kG, CohesiveUnloading::bounded);
   e2.insert(box_tie());
   b2.insert(box_tie());
   const auto& te = e2.ties().front();
@@ -629,7 +629,7 @@ TEST(Cohesive, AnExactTieHeldTwiceStillOpensHavingTakenItsFractureEnergy) {
 
 // A checkpoint written while an exact tie is on its redrawn line continues it exactly.
 TEST(Cohesive, AnExactTieOnItsRedrawnLineContinuesExactlyAfterARestart) {
-  CohesiveZones z(kG, true, true);
+  CohesiveZones z(kG, CohesiveUnloading::exact);
   z.insert(box_tie());
   const auto& t = z.ties().front();
   const double qc = t.q_critical_m;
@@ -640,7 +640,7 @@ TEST(Cohesive, AnExactTieOnItsRedrawnLineContinuesExactlyAfterARestart) {
   ASSERT_TRUE(t.line_redrawn);
   StateArchive a;
   z.save_state(a);
-  CohesiveZones r(kG, true, true);
+  CohesiveZones r(kG, CohesiveUnloading::exact);
   r.restore_state(a, std::vector<double>(8, 1e-6), 1e-8);
   r.resume_at(moved(t, 0.5 * qc));
   const auto& u = r.ties().front();
@@ -654,7 +654,7 @@ TEST(Cohesive, AnExactTieOnItsRedrawnLineContinuesExactlyAfterARestart) {
 // (review: counting every open redrawn tie as fully softened booked 1.0 G_c A for a tie that had taken 0.19
 // of it).
 TEST(Cohesive, AnExactTieDroppedAfterItsRedrawKeepsOnlyWhatItDissipated) {
-  CohesiveZones z(kG, true, true);
+  CohesiveZones z(kG, CohesiveUnloading::exact);
   z.insert(box_tie());
   const auto& t = z.ties().front();
   const double qc = t.q_critical_m, qu = t.q_unload_m, GcA = kG * t.area_m2;
@@ -669,4 +669,37 @@ TEST(Cohesive, AnExactTieDroppedAfterItsRedrawKeepsOnlyWhatItDissipated) {
   for (int k = 0; k < 100000 && !t.open; ++k) apply_tie(z, moved(t, 0.2 * qc - (k + 1) * qc / 2000));
   ASSERT_TRUE(t.dropped);
   EXPECT_NEAR(z.dissipated_J(), w_line, 1e-8 * GcA) << "dropped: the line behind it, not G_c A";
+}
+
+// mixed: a tie whose q_u is the law's own tenth of q_c follows the branch law force for force, one whose q_u
+// the stability set (3 q_c) the bounded law's, on the same path: open, shut past the hold, reopen to open.
+// Neither is held under the other law's rule, so the path has to hold the long one (checked).
+TEST(Cohesive, AMixedTieIsTheBranchLawWhereItsUnloadingIsItsOwnAndBoundedWhereTheStepSetIt) {
+  const std::vector<double> path_qc = {0.1, -0.05, 0.3, 0.2, 1.01};  // q / q_c at the path's corners
+  for (const bool stiff_step : {false, true}) {
+    const auto tie = stiff_step ? long_branch_tie() : box_tie();
+    CohesiveZones mixed(kG, CohesiveUnloading::mixed);
+    CohesiveZones other(kG, stiff_step ? CohesiveUnloading::bounded : CohesiveUnloading::branch);
+    mixed.insert(tie);
+    other.insert(tie);
+    const auto& t = mixed.ties().front();
+    const double qc = t.q_critical_m;
+    ASSERT_NEAR(t.q_unload_m, stiff_step ? 3 * qc : 0.1 * qc, 1e-15 * qc);
+    bool was_held = false;
+    double q = 0;
+    for (const double corner : path_qc) {
+      const double dq = (corner * qc - q) / 2000;
+      for (int k = 0; k < 2000 && !t.open; ++k) {
+        const auto x = moved(t, q += dq);
+        const auto a = apply_tie(mixed, x), b = apply_tie(other, x);
+        was_held |= t.held;
+        ASSERT_EQ(a.opened, b.opened);
+        for (std::size_t i = 0; i < a.f.size(); ++i) ASSERT_EQ((a.f[i] - b.f[i]).norm(), 0.0) << q / qc;
+      }
+    }
+    EXPECT_EQ(was_held, stiff_step) << "the long branch is held, the short one never";
+    EXPECT_TRUE(t.open);
+    EXPECT_EQ(t.work_J, other.ties().front().work_J);
+    EXPECT_EQ(mixed.returned_J(), other.returned_J());
+  }
 }

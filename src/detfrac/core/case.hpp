@@ -25,8 +25,10 @@ enum class CorrectedForces { kinematic, conjugate };
 // A cohesive tie's unloading (fracture/cohesive.hpp): the elastic branch of length q_u from the force the
 // tie starts at (branch), or that branch held at no force while following it would take the tie's net
 // work below the ½ |R| q_max it has dissipated (bounded: the second law's floor), or bounded with the
-// softening line redrawn where a held tie's spring meets it, so that it opens having taken G_c A (exact).
-enum class CohesiveUnloading { branch, bounded, exact };
+// softening line redrawn where a held tie's spring meets it, so that it opens having taken G_c A (exact),
+// or bounded only for the ties whose q_u the step's stability lengthened past kUnloadFraction q_c, the
+// branch for the others (mixed: a diagnostic of what the hold itself does, session 42).
+enum class CohesiveUnloading { branch, bounded, exact, mixed };
 // What a particle's stiffness-to-mass bound is held to by the selective mass scaling (Solid::scale_masses).
 enum class MassScalingBound { own, step };
 enum class GasSolver { particles, finite_volume };

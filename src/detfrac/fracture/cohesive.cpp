@@ -95,7 +95,7 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     // the force is zero, so it reloads as a spring from zero and gives back only what it took since: it is
     // not checked again until the spring has met the softening line. Each call on the line moves the floor
     // with it.
-    if (bounded_ && scale > 0 && t.prev_known && !on_hold_spring(t)) {
+    if (holds(t) && scale > 0 && t.prev_known && !on_hold_spring(t)) {
       const double dw = 0.5 * (t.scale_prev + scale) * t.norm_N * (q - t.q_prev_m);
       if (dw < 0 && t.work_J + dw < t.floor_J) {
         t.q_hold_m = q;
@@ -104,7 +104,7 @@ void CohesiveZones::add_forces(const std::vector<Eigen::Vector3d>& x, std::vecto
     }
     t.held = on_hold_spring(t);
     book_work(t, q, scale);
-    if (bounded_ && !t.held && q >= t.q_max_m) t.floor_J = t.work_J - 0.5 * (1 - D) * t.norm_N * t.q_max_m;
+    if (holds(t) && !t.held && q >= t.q_max_m) t.floor_J = t.work_J - 0.5 * (1 - D) * t.norm_N * t.q_max_m;
     if (opens || drops) {
       t.open = true;
       t.dropped = drops;
@@ -159,7 +159,7 @@ double CohesiveZones::branch_potential_J() const {
   for (auto k : active_) {
     const auto& t = ties_[k];
     const double branch = 0.5 * (1 - damage(t)) * t.norm_N * t.q_unload_m;
-    e += bounded_ ? std::min(branch, std::max(t.work_J - t.floor_J, 0.0)) : branch;
+    e += holds(t) ? std::min(branch, std::max(t.work_J - t.floor_J, 0.0)) : branch;
   }
   return e;
 }

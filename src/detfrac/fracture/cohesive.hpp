@@ -39,6 +39,7 @@
 #include <limits>
 #include <vector>
 
+#include "detfrac/core/case.hpp"
 #include "detfrac/core/state_archive.hpp"
 
 namespace detfrac::fracture {
@@ -102,10 +103,18 @@ class CohesiveZones {
   // leapfrog has already applied, ½ s_prev |R| |Δq|, in the call where it is held; on the spring, no more
   // than it took since the hold, but for the leapfrog's error where the force's slope changes (at most
   // (ω Δt)²/4 of the faces' kinetic energy per crossing).
-  // exact (implies bounded): a held tie's line is redrawn where its spring meets it, so that every tie that
-  // opens by softening has taken G_c A (CohesiveTie::line_redrawn).
-  explicit CohesiveZones(double energy_J_m2, bool bounded = false, bool exact = false)
-      : energy_J_m2_(energy_J_m2), bounded_(bounded || exact), exact_(exact) {}
+  // exact (bounded, and more): a held tie's line is redrawn where its spring meets it, so that every tie
+  // that opens by softening has taken G_c A (CohesiveTie::line_redrawn).
+  // mixed: bounded for a tie whose q_u the step's stability set (q_stable > kUnloadFraction q_c, where the
+  // branch could give back more than a tenth of G_c A, and all of it and more where q_stable ≫ q_c), the
+  // branch law for the others, which give back at most kUnloadFraction (1 − D) G_c A per closing. A
+  // diagnostic: whether the hold's force jump, a tie's whole force taken off in one call, is what runs the
+  // bounded law's cracks further than the branch's (docs/validation.md, session 42).
+  CohesiveZones(double energy_J_m2, CohesiveUnloading law)
+      : energy_J_m2_(energy_J_m2),
+        bounded_(law != CohesiveUnloading::branch),
+        exact_(law == CohesiveUnloading::exact),
+        mixed_(law == CohesiveUnloading::mixed) {}
   bool bounded() const { return bounded_; }
   double energy_J_m2() const { return energy_J_m2_; }
 
@@ -151,7 +160,12 @@ class CohesiveZones {
 
  private:
   double energy_J_m2_;
-  bool bounded_ = false, exact_ = false;
+  bool bounded_ = false, exact_ = false, mixed_ = false;
+  // The tie is held by the bounded law's floor (all ties under bounded and exact; under mixed, those
+  // whose q_u the stability set).
+  bool holds(const CohesiveTie& t) const {
+    return bounded_ && (!mixed_ || t.q_unload_m > kUnloadFraction * t.q_critical_m);
+  }
   std::vector<CohesiveTie> ties_;
   std::vector<std::size_t> active_;  // ties not yet open
   std::size_t opened_ = 0, dropped_ = 0;

@@ -71,9 +71,8 @@ FractureModel attach_fracture(const Case& c, Setup& s, solid::Solid& sol) {
   m.breaker = std::make_unique<fracture::LinkBreaker>(s.tube.position_m, s.cyl, s.tube.volume_m3, s.support,
                                                       s.neighbours, s.shapes, c.meshfree.basis);
   if (c.fracture.energy_J_m2 > 0)
-    m.cohesive = std::make_unique<fracture::CohesiveZones>(
-        c.fracture.energy_J_m2, c.fracture.cohesive_unloading != CohesiveUnloading::branch,
-        c.fracture.cohesive_unloading == CohesiveUnloading::exact);
+    m.cohesive =
+        std::make_unique<fracture::CohesiveZones>(c.fracture.energy_J_m2, c.fracture.cohesive_unloading);
   sol.attach_fracture(m.breaker.get(), m.cohesive.get(), c.fracture.criterion,
                       c.fracture.threshold_factor * c.material.yield_stress_Pa,
                       c.fracture.critical_plastic_strain);
