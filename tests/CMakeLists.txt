@@ -72,6 +72,12 @@ add_test(NAME tie_energy_synthetic
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tie_energy.py)
 set_tests_properties(tie_energy_synthetic PROPERTIES LABELS unit)
 
+# The regression ensembles' statistics (Welch, Mann-Whitney) of crack_ensemble.py against hand-worked answers
+# and session 40's published comparison (session 42).
+add_test(NAME crack_ensemble_stats
+  COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_crack_ensemble.py)
+set_tests_properties(crack_ensemble_stats PROPERTIES LABELS unit)
+
 add_test(NAME ligament_history_synthetic
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ligament_history.py)
 set_tests_properties(ligament_history_synthetic PROPERTIES LABELS unit)

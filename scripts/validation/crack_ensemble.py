@@ -1,0 +1,142 @@
+#!/usr/bin/python3
+"""crack_ensemble.py — the regression deck's crack lengths as ensembles, one per tie law (or any other change),
+and how far each lies from a reference ensemble beyond the chaos (docs/validation.md, sessions 38-42).
+
+    /usr/bin/python3 scripts/validation/crack_ensemble.py [--table CSV] [--add NAME=OUT_DIR[,OUT_DIR...]]...
+                                                          [--against NAME] [--markdown]
+
+The members come from the table (default docs/validation/runs/regression_ensembles.csv: law, safety, up_mm,
+down_mm, session; lines starting with # are comments) and from run folders given with --add (their axial crack
+past each notch end from chao_metrics.py, the same numbers as check_chao.py reads; NAME replaces a table
+ensemble of that name). For each ensemble and side: n, mean ± sample sd, median and range. Against the
+reference (--against, default "bounded", the deck default): the difference of the means in mm and in standard
+errors of that difference (Welch: √(s_a²/n_a + s_b²/n_b)), and the Mann-Whitney U (pairs a > b, ties ½) with
+its normal z, corrected for ties: z = (U − n_a n_b/2) / √(n_a n_b/12 · (n + 1 − Σ(t³ − t)/(n (n − 1)))).
+A chaotic deck's members are exchangeable draws, so these say whether a change moves the cracks by more than the
+chaos does; |z| or |Δ/SE| near 2 or beyond is a change, near 1 or below is not shown.
+"""
+import csv
+import math
+import statistics as st
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import script_args  # noqa: E402
+
+TABLE = Path(__file__).resolve().parents[2] / "docs" / "validation" / "runs" / "regression_ensembles.csv"
+SIDES = ("up", "down")
+
+
+def read_table(path):
+    """{name: {"up": [mm], "down": [mm]}} from the CSV, in its order."""
+    ens = {}
+    with open(path, newline="") as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        for r in rows:
+            e = ens.setdefault(r["law"], {"up": [], "down": []})
+            e["up"].append(float(r["up_mm"]))
+            e["down"].append(float(r["down_mm"]))
+    return ens
+
+
+def from_runs(dirs):
+    """The axial crack past each notch end (mm) of each run folder, as chao_metrics.py measures it."""
+    import chao_metrics
+
+    e = {"up": [], "down": []}
+    for d in dirs:
+        r = chao_metrics.metrics(d)
+        e["up"].append(r["upstream"]["axial_length_m"] * 1e3)
+        e["down"].append(r["downstream"]["axial_length_m"] * 1e3)
+    return e
+
+
+def describe(v):
+    return {"n": len(v), "mean": st.mean(v), "sd": st.stdev(v) if len(v) > 1 else 0.0, "median": st.median(v),
+            "min": min(v), "max": max(v)}
+
+
+def welch(a, b):
+    """Difference of the means and its standard error."""
+    da, db = describe(a), describe(b)
+    se = math.sqrt(da["sd"] ** 2 / da["n"] + db["sd"] ** 2 / db["n"])
+    return da["mean"] - db["mean"], se
+
+
+def mann_whitney(a, b):
+    """U (pairs with a above b, ties counted ½) and its tie-corrected normal z."""
+    u = sum(1.0 if x > y else 0.5 if x == y else 0.0 for x in a for y in b)
+    na, nb = len(a), len(b)
+    n = na + nb
+    counts = {}
+    for v in a + b:
+        counts[v] = counts.get(v, 0) + 1
+    ties = sum(t ** 3 - t for t in counts.values())
+    var = na * nb / 12.0 * (n + 1 - ties / (n * (n - 1)))
+    z = (u - na * nb / 2.0) / math.sqrt(var) if var > 0 else 0.0
+    return u, z
+
+
+def report(ens, against, md):
+    lines = []
+    if md:
+        lines.append("| ensemble | n | upstream (mm): mean ± sd, median, range | downstream (mm) | "
+                     f"vs {against}: Δ up (SE; U, z) | Δ down (SE; U, z) |")
+        lines.append("|---|---|---|---|---|---|")
+    for name, e in ens.items():
+        cells = []
+        for side in SIDES:
+            d = describe(e[side])
+            cells.append(f"{d['mean']:.1f} ± {d['sd']:.1f}, {d['median']:.1f}, {d['min']:.1f}–{d['max']:.1f}")
+        comp = []
+        for side in SIDES:
+            if name == against or against not in ens:
+                comp.append("")
+                continue
+            diff, se = welch(e[side], ens[against][side])
+            u, z = mann_whitney(e[side], ens[against][side])
+            nn = len(e[side]) * len(ens[against][side])
+            comp.append(f"{diff:+.1f} mm ({diff / se:+.1f} SE; U = {u:g} of {nn}, z = {z:+.1f})")
+        n = len(e["up"])
+        if md:
+            lines.append(f"| {name} | {n} | {cells[0]} | {cells[1]} | {comp[0]} | {comp[1]} |")
+        else:
+            lines.append(f"{name:10s} n = {n:2d}  up {cells[0]}  down {cells[1]}")
+            for side, c in zip(SIDES, comp):
+                if c:
+                    lines.append(f"{'':10s} vs {against} {side}: {c}")
+    return "\n".join(lines)
+
+
+def main(argv):
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="crack_ensemble.py", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--table", default=str(TABLE), help="the members' CSV (law, safety, up_mm, down_mm, session)")
+    ap.add_argument("--add", action="append", default=[], metavar="NAME=DIRS",
+                    help="an ensemble from run folders, comma-separated")
+    ap.add_argument("--against", default="bounded", help="the reference ensemble (default bounded)")
+    ap.add_argument("--markdown", action="store_true", help="print a markdown table")
+    a = ap.parse_args(argv)
+    try:
+        ens = read_table(a.table)
+    except (OSError, KeyError, ValueError) as e:
+        script_args.refuse(f"crack_ensemble.py: --table {a.table}: {e} (a CSV with law, up_mm, down_mm)")
+    for spec in a.add:
+        name, sep, dirs = spec.partition("=")
+        if not sep or not name or not dirs:
+            script_args.refuse(f"crack_ensemble.py: --add {spec!r}: expected NAME=OUT_DIR[,OUT_DIR...]")
+        try:
+            ens[name] = from_runs([d for d in dirs.split(",") if d])
+        except (OSError, KeyError, ValueError) as e:
+            script_args.refuse(f"crack_ensemble.py: --add {name}: {e}")
+    if a.against not in ens:
+        script_args.refuse(f"crack_ensemble.py: --against {a.against!r}: not an ensemble ({', '.join(ens)})")
+    print(report(ens, a.against, a.markdown))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
