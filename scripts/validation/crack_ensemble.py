@@ -97,7 +97,9 @@ def report(ens, against, md):
             diff, se = welch(e[side], ens[against][side])
             u, z = mann_whitney(e[side], ens[against][side])
             nn = len(e[side]) * len(ens[against][side])
-            comp.append(f"{diff:+.1f} mm ({diff / se:+.1f} SE; U = {u:g} of {nn}, z = {z:+.1f})")
+            # One member has no spread of its own, and a standard error from the other's alone overstates it.
+            se_text = f"{diff / se:+.1f} SE" if min(len(e[side]), len(ens[against][side])) > 1 and se > 0 else "no SE"
+            comp.append(f"{diff:+.1f} mm ({se_text}; U = {u:g} of {nn}, z = {z:+.1f})")
         n = len(e["up"])
         if md:
             lines.append(f"| {name} | {n} | {cells[0]} | {cells[1]} | {comp[0]} | {comp[1]} |")
