@@ -672,34 +672,43 @@ TEST(Cohesive, AnExactTieDroppedAfterItsRedrawKeepsOnlyWhatItDissipated) {
 }
 
 // mixed: a tie whose q_u is the law's own tenth of q_c follows the branch law force for force, one whose q_u
-// the stability set (3 q_c) the bounded law's, on the same path: open, shut past the hold, reopen to open.
-// Neither is held under the other law's rule, so the path has to hold the long one (checked).
+// the stability set (3 q_c) the bounded law's, on the same path: opened to 0.05 q_c (below q_u, so that the
+// bounded law holds even the short one: a branch no longer than the opening returns no more than the origin
+// stores, and is never held), shut past the hold, reopened and opened fully. The path must tell the two laws
+// apart for both ties (review): the law mixed does not follow is held there and differs in some force.
 TEST(Cohesive, AMixedTieIsTheBranchLawWhereItsUnloadingIsItsOwnAndBoundedWhereTheStepSetIt) {
-  const std::vector<double> path_qc = {0.1, -0.05, 0.3, 0.2, 1.01};  // q / q_c at the path's corners
+  const std::vector<double> path_qc = {0.05, -0.1, 0.3, 0.2, 1.01};  // q / q_c at the path's corners
   for (const bool stiff_step : {false, true}) {
     const auto tie = stiff_step ? long_branch_tie() : box_tie();
-    CohesiveZones mixed(kG, CohesiveUnloading::mixed);
-    CohesiveZones other(kG, stiff_step ? CohesiveUnloading::bounded : CohesiveUnloading::branch);
-    mixed.insert(tie);
-    other.insert(tie);
+    CohesiveZones mixed(kG, CohesiveUnloading::mixed), branch(kG, CohesiveUnloading::branch),
+        bounded(kG, CohesiveUnloading::bounded);
+    for (auto* z : {&mixed, &branch, &bounded}) z->insert(tie);
+    CohesiveZones& same = stiff_step ? bounded : branch;
+    CohesiveZones& other = stiff_step ? branch : bounded;
     const auto& t = mixed.ties().front();
     const double qc = t.q_critical_m;
     ASSERT_NEAR(t.q_unload_m, stiff_step ? 3 * qc : 0.1 * qc, 1e-15 * qc);
-    bool was_held = false;
+    bool mixed_held = false, bounded_held = false, other_differs = false;
     double q = 0;
     for (const double corner : path_qc) {
       const double dq = (corner * qc - q) / 2000;
       for (int k = 0; k < 2000 && !t.open; ++k) {
         const auto x = moved(t, q += dq);
-        const auto a = apply_tie(mixed, x), b = apply_tie(other, x);
-        was_held |= t.held;
+        const auto a = apply_tie(mixed, x), b = apply_tie(same, x), c = apply_tie(other, x);
+        mixed_held |= t.held;
+        bounded_held |= bounded.ties().front().held;
         ASSERT_EQ(a.opened, b.opened);
-        for (std::size_t i = 0; i < a.f.size(); ++i) ASSERT_EQ((a.f[i] - b.f[i]).norm(), 0.0) << q / qc;
+        for (std::size_t i = 0; i < a.f.size(); ++i) {
+          ASSERT_EQ((a.f[i] - b.f[i]).norm(), 0.0) << q / qc;
+          other_differs |= (a.f[i] - c.f[i]).norm() > 1e-6 * 100;
+        }
       }
     }
-    EXPECT_EQ(was_held, stiff_step) << "the long branch is held, the short one never";
+    EXPECT_TRUE(bounded_held) << "the path holds this tie under the bounded law";
+    EXPECT_EQ(mixed_held, stiff_step) << "under mixed the long branch is held, the short one never";
+    EXPECT_TRUE(other_differs) << "the path tells the law mixed does not follow from the one it does";
     EXPECT_TRUE(t.open);
-    EXPECT_EQ(t.work_J, other.ties().front().work_J);
-    EXPECT_EQ(mixed.returned_J(), other.returned_J());
+    EXPECT_EQ(t.work_J, same.ties().front().work_J);
+    EXPECT_EQ(mixed.returned_J(), same.returned_J());
   }
 }

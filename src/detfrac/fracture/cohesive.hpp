@@ -115,7 +115,6 @@ class CohesiveZones {
         bounded_(law != CohesiveUnloading::branch),
         exact_(law == CohesiveUnloading::exact),
         mixed_(law == CohesiveUnloading::mixed) {}
-  bool bounded() const { return bounded_; }
   double energy_J_m2() const { return energy_J_m2_; }
 
   // A tie for one crack disc. Forces of (nearly) zero norm make no tie.
