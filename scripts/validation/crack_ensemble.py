@@ -9,9 +9,9 @@ The members come from the table (default docs/validation/runs/regression_ensembl
 down_mm, session; lines starting with # are comments) and from run folders given with --add (their axial crack
 past each notch end from chao_metrics.py, the same numbers as check_chao.py reads; NAME replaces a table
 ensemble of that name). For each ensemble and side: n, mean ± sample sd, median and range. Against the
-reference (--against, default "bounded", the deck default): the difference of the means in mm and in standard
-errors of that difference (Welch: √(s_a²/n_a + s_b²/n_b)), and the Mann-Whitney U (pairs a > b, ties ½) with
-its normal z, corrected for ties: z = (U − n_a n_b/2) / √(n_a n_b/12 · (n + 1 − Σ(t³ − t)/(n (n − 1)))).
+reference (--against, default "mixed", the deck default from session 43): the difference of the means in mm
+and in standard errors of that difference (Welch: √(s_a²/n_a + s_b²/n_b)), and the Mann-Whitney U (pairs
+a > b, ties ½) with its normal z, corrected for ties: z = (U − n_a n_b/2) / √(n_a n_b/12 · (n + 1 − Σ(t³ − t)/(n (n − 1)))).
 A chaotic deck's members are exchangeable draws, so these say whether a change moves the cracks by more than the
 chaos does; |z| or |Δ/SE| near 2 or beyond is a change, near 1 or below is not shown.
 """
@@ -119,7 +119,7 @@ def main(argv):
     ap.add_argument("--table", default=str(TABLE), help="the members' CSV (law, safety, up_mm, down_mm, session)")
     ap.add_argument("--add", action="append", default=[], metavar="NAME=DIRS",
                     help="an ensemble from run folders, comma-separated")
-    ap.add_argument("--against", default="bounded", help="the reference ensemble (default bounded)")
+    ap.add_argument("--against", default="mixed", help="the reference ensemble (default mixed, the deck default)")
     ap.add_argument("--markdown", action="store_true", help="print a markdown table")
     a = ap.parse_args(argv)
     try:

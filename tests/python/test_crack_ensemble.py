@@ -8,7 +8,9 @@ published from the regression ensembles.
   ties Σ(t³ − t) = 48, var = 9/12 · (7 − 48/30) = 4.05, z = −1.5/√4.05 = −0.745.
 - The shipped table gives session 40's published comparison of the two laws downstream (validation.md
   "Session 40": bounded 23.5 mm further than branch, 3.0 standard errors, U = 151 of 196, z = 2.4) and the
-  two ensembles' means and sds (50.1 ± 9.1 / 66.4 ± 26.7, 43.2 ± 9.5 / 42.9 ± 12.4).
+  two ensembles' means and sds (50.1 ± 9.1 / 66.4 ± 26.7, 43.2 ± 9.5 / 42.9 ± 12.4), and session 43's: the
+  mixed law's fourteen 43.5 ± 8.8 / 49.8 ± 15.5, 16.6 mm (2.0 SE) shorter downstream than bounded, 1.3 SE
+  from branch.
 - A malformed --add, an unknown --against and a missing table each exit 2.
 Usage: test_crack_ensemble.py"""
 import math
@@ -43,7 +45,8 @@ def main():
     close(z_rev, -z, 1e-12, "z antisymmetric", fails)
 
     ens = ce.read_table(ce.TABLE)
-    for name, (mu, su, md, sd) in {"bounded": (50.1, 9.1, 66.4, 26.7), "branch": (43.2, 9.5, 42.9, 12.4)}.items():
+    for name, (mu, su, md, sd) in {"bounded": (50.1, 9.1, 66.4, 26.7), "branch": (43.2, 9.5, 42.9, 12.4),
+                                   "mixed": (43.5, 8.8, 49.8, 15.5)}.items():
         up, dn = ce.describe(ens[name]["up"]), ce.describe(ens[name]["down"])
         for got, want, what in ((up["mean"], mu, "up mean"), (up["sd"], su, "up sd"), (dn["mean"], md, "down mean"),
                                 (dn["sd"], sd, "down sd")):
@@ -56,6 +59,12 @@ def main():
     u, z = ce.mann_whitney(ens["bounded"]["down"], ens["branch"]["down"])
     close(u, 151.0, 0, "session 40 downstream U", fails)
     close(z, 2.4, 0.05, "session 40 downstream z", fails)
+    # Session 43: the mixed law's fourteen (the default's band) against the bounded and branch laws' fourteen.
+    d, se = ce.welch(ens["bounded"]["down"], ens["mixed"]["down"])
+    close(d, 16.6, 0.05, "session 43 bounded - mixed downstream Δ", fails)
+    close(d / se, 2.0, 0.05, "session 43 bounded - mixed downstream Δ/SE", fails)
+    d, se = ce.welch(ens["mixed"]["down"], ens["branch"]["down"])
+    close(d / se, 1.3, 0.05, "session 43 mixed - branch downstream Δ/SE", fails)
 
     with tempfile.TemporaryDirectory() as tmp:
         for args in (["--add", "nodirs"], ["--against", "nosuchlaw"], ["--table", str(Path(tmp) / "none.csv")]):

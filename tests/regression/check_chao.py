@@ -14,31 +14,34 @@ the 0.59 ms of the 280k run). What is physics and what is baseline:
     threshold, so it must fail before the first hoop peak; measured at the ligament's upstream end, 9.7 us
     after the front reached it. Both tips stay below the Rayleigh speed (2876 m/s); neither side severs by 0.4 ms.
   * against the experiment (reference_data.md §1c, 2 in): the crack farther from the detonation (downstream)
-    turns round the tube, to at least 45 deg of arc. (The experiment's branched both ways; ours did in 13 of the
+    turns round the tube, to at least 45 deg of arc. (The experiment's branched both ways; ours did in 12 of the
     14 ensemble runs below, and in only 4 of 7 with the session-10 code, so branching is reported, not asserted.)
   * regression baseline, a stated chaos band: the axial crack lengths past each notch end at 0.4 ms must lie
     within the range of an ensemble of fourteen runs of the shipped case whose step differs by at most 0.09 %
-    (time.safety 0.7993 ... 0.8006; docs/validation.md, "Session 40"), widened by two lattice rings (3.16 mm)
-    each way. Drawn in session 40 with the bounded tie law (fracture.cohesive_unloading = "bounded", the
-    default since then; docs/theory.md §6b), 157d910's code: upstream / downstream in mm
-      safety 0.8 (the shipped deck) 53.7 / 60.0;  0.7999 53.7 / 112.2;  0.8001 39.4 / 31.5;  0.7998 34.7 / 53.7;
-      0.8002 55.2 / 23.6;  0.7997 45.8 / 60.0;  0.8003 41.0 / 69.5;  0.7996 53.7 / 28.4;  0.8004 63.2 / 91.6;
-      0.7995 56.8 / 56.8;  0.8005 44.2 / 91.6;  0.7994 41.0 / 72.6;  0.8006 53.7 / 91.6;  0.7993 64.7 / 86.9
-    (the first seven ran in session 39 with 6571744; rerun in session 40 with 157d910, all seven gave the same
-    numbers). 13 of the 14 turn their downstream crack past 45 deg (0.7998: 36 deg, one way).
+    (time.safety 0.7993 ... 0.8006; docs/validation.md, "Session 43"), widened by two lattice rings (3.16 mm)
+    each way. Drawn in session 43 with the mixed tie law (fracture.cohesive_unloading = "mixed", the default
+    since then; docs/theory.md §6b), the physics of 301b8cd (its first seven in session 42, the rest in 43):
+    upstream / downstream in mm
+      safety 0.8 (the shipped deck) 33.1 / 75.8;  0.7999 47.3 / 44.2;  0.8001 42.6 / 44.2;  0.7998 50.5 / 56.8;
+      0.8002 36.3 / 41.0;  0.7997 47.3 / 61.6;  0.8003 22.0 / 25.2;  0.7996 48.9 / 60.0;  0.8004 44.2 / 47.3;
+      0.7995 37.9 / 63.2;  0.8005 47.3 / 17.3;  0.7994 56.8 / 56.8;  0.8006 50.5 / 44.2;  0.7993 44.2 / 60.0
+    All 14 turn their downstream crack past 45 deg (50-167 deg; 12 branch both ways), none has a source tie.
     A 0.01 % change of the step is far below any physical or discretisation effect, so the spread is how far
     rounding-level detail moves a crack of this model at 34.6k particles, and a tighter band would test
-    rounding. The branch law's fourteen on the same machine (157d910; 0.8 gives 47.3 / 41.0, as session 30's
-    code did): upstream 43.2 +- 9.5 (18.9-56.8) mm, downstream 42.9 +- 12.4 (18.9-60.0) mm, against the bounded
-    law's 50.1 +- 9.1 and 66.4 +- 26.7 mm: the bounded law runs the downstream crack 23.5 mm further (3.0
-    standard errors), so this band is the bounded law's own; one branch member (0.8003, upstream 18.9 mm) falls
-    outside it.
+    rounding. On the same machine the branch law's fourteen give upstream 43.2 +- 9.5 (18.9-56.8) mm and
+    downstream 42.9 +- 12.4 (18.9-60.0) mm, the bounded law's (the default of sessions 40-42, its band
+    34.7-64.7 / 23.6-112.2 mm) 50.1 +- 9.1 and 66.4 +- 26.7 mm, and the mixed law's 43.5 +- 8.8 and
+    49.8 +- 15.5 mm: with the branch law within the chaos (+0.3 / +6.9 mm, 0.1 / 1.3 standard errors), shorter
+    than the bounded law's by 6.6 / 16.6 mm (1.9 / 2.0 standard errors; scripts/validation/crack_ensemble.py).
+    All fourteen branch members lie inside this band; five of the fourteen bounded ones do not (downstream
+    86.9-112.2 mm, two of them upstream too), so the band tells the bounded law from the default.
     Why the values are right: the thread count does not enter (2 threads reproduce the 1-thread run to the last
-    digit); the tips leave the notch ends at about 0.22 ms, so 24-112 mm is a mean advance of 130-630 m/s,
-    below 0.22 c_R, the range of dynamic ductile crack growth; no measured Chao crack speed exists to compare
+    digit); the tips leave the notch ends at about 0.22 ms, so 17-76 mm is a mean advance of 100-420 m/s,
+    below 0.15 c_R, the range of dynamic ductile crack growth; no measured Chao crack speed exists to compare
     with (reference_data.md §1c: NOT FOUND). The mass scaling's added inertia shortens the cracks: the same deck
     without it (time.max_step_reduction = 1e9, the step halves instead) gave 66.3 / 50.5 mm with the branch law
     (session 17).
+    The bounded law's band (sessions 40-42): 34.7-64.7 / 23.6-112.2 mm from 14 runs of 157d910.
     Earlier baselines, all with the branch law: 41.0-56.8 / 28.4-67.9 mm from 7 runs of the session-17 code
     on another machine (on the machine of sessions 30-40 two of those seven safeties fall outside it);
     34.7-37.9 / 25.2-39.4 mm from 7 runs of the session-10 code (the `own` mass-scaling bound); 26.8-36.3 /
@@ -58,11 +61,11 @@ RING_M = 3.16e-3
 
 # The chaos band: (ensemble minimum, maximum) in metres, widened by BAND_RINGS lattice rings each way.
 ENSEMBLE = {
-    "upstream_axial_length_m": (34.69e-3, 64.73e-3),
-    "downstream_axial_length_m": (23.62e-3, 112.17e-3),
+    "upstream_axial_length_m": (22.04e-3, 56.83e-3),
+    "downstream_axial_length_m": (17.30e-3, 75.80e-3),
 }
 BAND_RINGS = 2
-MIN_TURN_DEG = 45.0  # the experiment's turn; session-40 ensemble 36-189 deg, 13 of 14 >= 45 (session 17: 108-162)
+MIN_TURN_DEG = 45.0  # the experiment's turn; session-43 ensemble 50-167 deg, 14 of 14 >= 45 (session 40: 36-189)
 CJ_SPEED_M_S = 2402.1  # reference_data.md §2, 180 kPa
 NOTCH_LENGTH_M = 50.8e-3
 BREATHING_PERIOD_S = 25e-6  # 2 pi R / c_0, R = 20.2 mm, c_0 = 5040 m/s

@@ -388,11 +388,12 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
   ASSERT_TRUE(added_hot.has_value());
   EXPECT_FALSE(run::restart_legacy_conflict(*added_hot).has_value()) << "continued the old way";
   EXPECT_FALSE(run::restart_legacy_conflict(*added).has_value()) << "a key without a legacy value";
-  // fracture.cohesive_unloading: "branch" before session 38, default "bounded" from session 40.
+  // fracture.cohesive_unloading: "branch" before session 38, the default "bounded" from session 40 and
+  // "mixed" from session 43.
   const auto added_law = run::restart_new_keys(without_line(now, "cohesive_unloading = "), now);
   ASSERT_TRUE(added_law.has_value());
   const auto law_conflict = run::restart_legacy_conflict(*added_law);
-  ASSERT_TRUE(law_conflict.has_value()) << "the default is bounded, the checkpoint ran branch";
+  ASSERT_TRUE(law_conflict.has_value()) << "the default is mixed, the checkpoint ran branch";
   EXPECT_NE(law_conflict->find("--set fracture.cohesive_unloading='\"branch\"'"), std::string::npos)
       << *law_conflict;
   const std::string branch =

@@ -397,8 +397,10 @@ TEST(Fracture, CohesiveNotchedTubeDissipatesTheFractureEnergy) {
   // is s R with R·du = |R| dq, so each tie's share is the trapezoid ½ (s_n + s_n+1) |R| Δq. That is an
   // identity but on the steps where the mass scaling adds mass to a tie's particle: it rescales v_n+½ at
   // fixed momentum within the step, so the closing half-kick books ½ f·Δt v' for a displacement Δt v made
-  // with v, a difference of the order of Δm/m on those particles (7.7e-5 of the work here with the bounded
-  // tie law, measured in session 40; 2.3e-5 with the branch law).
+  // with v, a difference of the order of Δm/m on those particles: 3.0e-4 of the work here with the mixed tie
+  // law (session 43; 7.7e-5 bounded, 2.3e-5 branch, 3.0e-5 exact), and 1.1e-5 mixed, 0.9e-5 bounded with the
+  // mass scaling off (time.max_step_reduction = 1e9), so the rest is the added mass on the tie particles,
+  // which the crack path each law takes sets.
   double tie_work = 0;
   for (const auto& t : coh.ties()) tie_work += t.work_J;
   EXPECT_NEAR(tie_work, sim.solid->energies().cohesive_J, 1e-3 * std::abs(sim.solid->energies().cohesive_J));

@@ -488,7 +488,7 @@ std::vector<KeySpec> build_schema() {
       "(`stress_work_J` against `internal_work_J` in history.csv: 348 J by 0.59 ms on the 3 in at 70k).",
       [](Case& c, int v) { c.fracture.corrected_forces = static_cast<CorrectedForces>(v); }));
   s.push_back(enumeration(
-      "fracture.cohesive_unloading", {"branch", "bounded", "exact", "mixed"}, "bounded",
+      "fracture.cohesive_unloading", {"branch", "bounded", "exact", "mixed"}, "mixed",
       "How a cohesive tie (fracture.energy > 0) unloads when its faces close. branch: elastic, from the "
       "force the tie starts at down to zero over the unloading length q_u, which the step's stability sets;"
       " a tie that closes soon after insertion gives back up to half its force times q_u, energy no "
@@ -502,13 +502,14 @@ std::vector<KeySpec> build_schema() {
       "0.91 of it, for one held at insertion, as half the ties of a Chao run are: docs/validation.md "
       "\"Session 41\"). exact: bounded, and where the spring meets the line the line is redrawn from there "
       "to the end at which the tie has taken exactly G_c A. mixed: bounded for the ties whose q_u the "
-      "step's stability lengthened past a tenth of q_c (a fifth of a Chao run's), branch for the rest, "
-      "which give back at most a tenth of G_c A per closing; a diagnostic of what the hold's force jump "
-      "does (docs/validation.md \"Session 42\"). "
-      "Reported per run as `fracture.cohesive.returned_J`. bounded is the default from session 40 (its "
-      "regression band: docs/validation.md \"Session 40\"). branch was the default before: a record's "
-      "resolved.toml from before session 38 has no such key, so rerun it with --set "
-      "fracture.cohesive_unloading='\"branch\"'.",
+      "step's stability lengthened past a tenth of q_c (a fifth of a Chao run's, the only ones whose branch "
+      "can give back more than a tenth of G_c A, and where the sources were), branch for the rest, which "
+      "give back at most a tenth of G_c A per closing and whose force is never taken off in one call. "
+      "Reported per run as `fracture.cohesive.returned_J`. mixed is the default from session 43: no source "
+      "tie, and the cracks of the branch law, where the bounded law's hold on the ordinary ties ran them "
+      "further (docs/validation.md \"Session 43\"; its regression band there). bounded was the default in "
+      "sessions 40-42 and branch before: a record's resolved.toml from before session 38 has no such key, "
+      "so rerun it with --set fracture.cohesive_unloading='\"branch\"'.",
       [](Case& c, int v) { c.fracture.cohesive_unloading = static_cast<CohesiveUnloading>(v); }));
   s.push_back(boolean(
       "fracture.erosion", "true",

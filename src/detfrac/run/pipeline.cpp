@@ -575,7 +575,8 @@ std::optional<std::string> restart_legacy_conflict(const std::vector<std::string
   // Keys added with a default other than the behaviour before them: a checkpoint without one ran the old way,
   // and the stages recomputed on restart (the gas run) must too.
   // fracture.cohesive_unloading came with the old behaviour as its default (session 38) and changed it in
-  // session 40, so only a checkpoint from before session 38 lacks it, and that one ran "branch".
+  // sessions 40 (bounded) and 43 (mixed), so only a checkpoint from before session 38 lacks it, and that one
+  // ran "branch".
   static const std::map<std::string, std::string> legacy = {{"[gas] ignition", "\"hot_region\""},
                                                             {"[fracture] cohesive_unloading", "\"branch\""}};
   for (const auto& l : added) {
