@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """crack_ensemble.py — the regression deck's crack lengths as ensembles, one per tie law (or any other change),
-and how far each lies from a reference ensemble beyond the chaos (docs/validation.md, sessions 38-42).
+and how far each lies from a reference ensemble beyond the chaos (docs/validation.md, sessions 38-43).
 
     /usr/bin/python3 scripts/validation/crack_ensemble.py [--table CSV] [--add NAME=OUT_DIR[,OUT_DIR...]]...
                                                           [--against NAME] [--markdown]

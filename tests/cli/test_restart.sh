@@ -14,8 +14,10 @@
 #  * the energy the cohesive ties gave back (summary.json), booked per tie across the restart;
 #  * SIGTERM during a run: exit 1, summary.json says "stopped", the checkpoint is written, and --restart
 #    finishes the run with the same history as the run in one go;
-#  * --restart with a changed deck key, or a finished run without a later time.end: exit 2 naming the cause,
-#    outputs untouched.
+#  * --restart with a changed deck key, or a finished run without a later time.end: exit 2 naming the cause
+#    (and, for a changed key, the --set that continues the run as written), outputs untouched.
+# With the mixed tie law (the default from session 43) the 5 MPa legs hold no tie (they are the branch law's,
+# byte for byte), so a held tie's state across a restart is exercised by the 8 MPa legs.
 # Usage: test_restart.sh <detfrac binary> <source dir>
 set -u
 bin=$1; src=$2
@@ -56,15 +58,16 @@ check '[ -n "$(rj whole)" ] && awk -v r="$(rj whole)" "BEGIN { exit !(r + 0 > 0)
 # The same with the through-wall mass scaling (time.through_wall_inertia): which columns are still coupled, and
 # the column sums the column-translation bound reads, are rebuilt on restart from the broken links, so the
 # continued run must again equal the run in one go. At 8 MPa the cracks cut loose fragments whose columns are
-# released (with the bounded tie law: 3 by 60 us, 4 by 70 and 80 us, 5 by 95 us; the branch law, the default
-# before session 40, gave 2 by 80 us and 3 by 90 us), so the split at 80 us falls after a release and before
-# another: the restart must rebuild the released set and the column sums, and release the next one itself.
+# released (with the mixed tie law, the default from session 43: none by 70 us, 1 by 80 and 90 us, 3 by 95 us;
+# the bounded law of sessions 40-42: 3 by 60 us, 4 by 70 and 80 us, 5 by 95 us; the branch law before: 2 by
+# 80 us, 3 by 90 us), so the split at 80 us falls after a release and before another: the restart must rebuild the released set and the column sums, and release the next one itself.
 W=(--set 'load.pressure="8 MPa"' --set time.through_wall_inertia=9)
 run --out wall_whole --set 'time.end="95 us"' "${W[@]}"
 check '[ $? -eq 0 ]' "through-wall scaling: run in one go"
 # The energy ledger of the same run: mass added to a coupled column's member changes the column's relative
 # kinetic energy too, which add_mass books with the column's whole kinetic energy. Booking only the lumped
-# part left 2.0e-4 here (this run lumped: 3.4e-6; with the column's energy booked: 4.2e-5).
+# part left 2.0e-4 here (this run lumped: 3.4e-6; with the column's energy booked: 4.2e-5 with the bounded tie
+# law, 4.4e-5 with the mixed).
 emax=$(grep -o '"energy_error_max": [0-9.e+-]*' wall_whole/summary.json | grep -o '[0-9.e+-]*$')
 check 'awk -v e="${emax:-1}" "BEGIN { exit !(e + 0 < 1e-4) }"' \
   "through-wall scaling: energy balance error max ${emax:-missing} < 1e-4 with mass added beside the cracks"
@@ -107,6 +110,7 @@ check 'cmp -s whole/history.csv stop/history.csv' "history.csv after stop + rest
 cp stop/summary.json before.json
 run --out stop --set 'time.end="70 us"' --set fracture.threshold_factor=2 --restart; rc=$?
 check '[ $rc -eq 2 ] && grep -q "deck differs" log.txt && grep -q "threshold_factor: was 1, now 2" log.txt && cmp -s before.json stop/summary.json' "a changed deck is refused (exit $rc)"
+check 'grep -qF -- "add --set fracture.threshold_factor='"'"'1'"'"'" log.txt' "the refusal names the --set that continues the run as written"
 run --out stop --set 'time.end="70 us"' --restart; rc=$?
 check '[ $rc -eq 2 ] && grep -q "raise" log.txt && cmp -s before.json stop/summary.json' "a finished run without a later time.end is refused (exit $rc)"
 run --out nothing_here --restart; rc=$?

@@ -34,7 +34,9 @@ the 0.59 ms of the 280k run). What is physics and what is baseline:
     49.8 +- 15.5 mm: with the branch law within the chaos (+0.3 / +6.9 mm, 0.1 / 1.3 standard errors), shorter
     than the bounded law's by 6.6 / 16.6 mm (1.9 / 2.0 standard errors; scripts/validation/crack_ensemble.py).
     All fourteen branch members lie inside this band; five of the fourteen bounded ones do not (downstream
-    86.9-112.2 mm, two of them upstream too), so the band tells the bounded law from the default.
+    86.9-112.2 mm; upstream one clearly, 64.7 mm, one at the edge, 63.2 against 63.15), so the band is not
+    the bounded law's, but the shipped member with the bounded law (53.7 / 60.0 mm) lies inside it: the law
+    the run used is checked from its resolved.toml instead (fracture.cohesive_unloading = "mixed").
     Why the values are right: the thread count does not enter (2 threads reproduce the 1-thread run to the last
     digit); the tips leave the notch ends at about 0.22 ms, so 17-76 mm is a mean advance of 100-420 m/s,
     below 0.15 c_R, the range of dynamic ductile crack growth; no measured Chao crack speed exists to compare
@@ -61,10 +63,11 @@ RING_M = 3.16e-3
 
 # The chaos band: (ensemble minimum, maximum) in metres, widened by BAND_RINGS lattice rings each way.
 ENSEMBLE = {
-    "upstream_axial_length_m": (22.04e-3, 56.83e-3),
-    "downstream_axial_length_m": (17.30e-3, 75.80e-3),
+    "upstream_axial_length_m": (22.039e-3, 56.829e-3),
+    "downstream_axial_length_m": (17.295e-3, 75.805e-3),
 }
 BAND_RINGS = 2
+TIE_LAW = "mixed"  # the law the band was drawn with
 MIN_TURN_DEG = 45.0  # the experiment's turn; session-43 ensemble 50-167 deg, 14 of 14 >= 45 (session 40: 36-189)
 CJ_SPEED_M_S = 2402.1  # reference_data.md §2, 180 kPa
 NOTCH_LENGTH_M = 50.8e-3
@@ -90,6 +93,16 @@ def main(argv):
         "downstream_axial_length_m": m["downstream"]["axial_length_m"],
     }
     fails = []
+    # The band is the mixed tie law's: a run with another law (the shipped member with the bounded law lies
+    # inside it) would pass for the wrong reason.
+    law = None
+    for line in (Path(argv[0]) / "resolved.toml").read_text().splitlines():
+        if line.strip().startswith("cohesive_unloading"):
+            law = line.split("=", 1)[1].split("#", 1)[0].strip().strip('"')
+    ok = law == TIE_LAW
+    print(f"{'ok  ' if ok else 'FAIL'} tie law {law!r}: the band's {TIE_LAW!r} (fracture.cohesive_unloading)")
+    if not ok:
+        fails.append("cohesive_unloading")
     # The front reaches the notch's upstream end (L/2)/U_CJ before its centre.
     lo = -0.5 * NOTCH_LENGTH_M / CJ_SPEED_M_S
     hi = lo + 0.5 * BREATHING_PERIOD_S

@@ -3,6 +3,7 @@
 // resolved.toml round trip.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -357,6 +358,21 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
             std::vector<std::string>{"[fracture] erosion: was true, now false"});
   EXPECT_EQ(run::restart_changed_keys(now, older),
             std::vector<std::string>{"[fracture] erosion_temperature (gone: this build has no such key)"});
+  // The refusal says how to continue as written: the saved values as --set options, ready for a shell.
+  EXPECT_EQ(run::restart_continue_sets(now, changed),
+            std::vector<std::string>{"--set fracture.erosion='true'"});
+  EXPECT_EQ(run::restart_continue_sets(now, older), std::vector<std::string>{})
+      << "a key gone has no value to set";
+  // A checkpoint of sessions 40-42 recorded the default of then, "bounded"; this build's default differs.
+  const std::string bounded =
+      deck::load_text("", "a.toml", {"fracture.cohesive_unloading=\"bounded\""}).resolved_toml;
+  EXPECT_EQ(run::restart_continue_sets(bounded, now),
+            std::vector<std::string>{"--set fracture.cohesive_unloading='\"bounded\"'"});
+  // The hint as the shell passes it on (the single quotes gone) continues the run.
+  std::string as_passed = run::restart_continue_sets(bounded, now).at(0).substr(6);  // drop "--set "
+  as_passed.erase(std::remove(as_passed.begin(), as_passed.end(), '\''), as_passed.end());
+  const std::string continued = deck::load_text("", "a.toml", {as_passed}).resolved_toml;
+  EXPECT_EQ(run::restart_new_keys(bounded, continued), std::vector<std::string>{}) << as_passed;
   // The probes' blocks share a section name; each is compared with its own counterpart.
   const std::string two_probes =
       "[[probe]]\nname = \"a\"\nz = \"10 mm\"\n[[probe]]\nname = \"b\"\nz = \"20 mm\"\n";
@@ -365,6 +381,8 @@ TEST(Deck, RestartAcceptsOnlyNewKeysBesidesTheFreeOnes) {
   EXPECT_FALSE(run::restart_new_keys(two_probes, moved).has_value());
   EXPECT_EQ(run::restart_changed_keys(two_probes, moved),
             std::vector<std::string>{"[[probe]]#2 z: was \"20 mm\", now \"30 mm\""});
+  EXPECT_EQ(run::restart_continue_sets(two_probes, moved), std::vector<std::string>{})
+      << "no --set for a probe";
   EXPECT_EQ(run::restart_new_keys(two_probes, two_probes), std::vector<std::string>{});
   // The resolved deck annotates a key left at its default ("  # default"); set to that value explicitly, it
   // is the same deck.

@@ -509,7 +509,8 @@ std::vector<KeySpec> build_schema() {
       "tie, and the cracks of the branch law, where the bounded law's hold on the ordinary ties ran them "
       "further (docs/validation.md \"Session 43\"; its regression band there). bounded was the default in "
       "sessions 40-42 and branch before: a record's resolved.toml from before session 38 has no such key, "
-      "so rerun it with --set fracture.cohesive_unloading='\"branch\"'.",
+      "so rerun it with --set fracture.cohesive_unloading='\"branch\"'; a checkpoint of sessions 40-42 "
+      "continues with '\"bounded\"' (the refusal of --restart names the --set).",
       [](Case& c, int v) { c.fracture.cohesive_unloading = static_cast<CohesiveUnloading>(v); }));
   s.push_back(boolean(
       "fracture.erosion", "true",

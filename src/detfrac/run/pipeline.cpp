@@ -571,6 +571,22 @@ std::vector<std::string> restart_changed_keys(const std::string& saved, const st
   return out;
 }
 
+std::vector<std::string> restart_continue_sets(const std::string& saved, const std::string& now) {
+  std::map<std::string, std::string> now_value;
+  for (const auto& l : restart_identity(now)) now_value[line_key(l)] = l.substr(line_key(l).size());
+  std::vector<std::string> out;
+  for (const auto& l : restart_identity(saved)) {
+    const std::string key = line_key(l), was = l.substr(key.size());
+    const auto it = now_value.find(key);
+    if (it == now_value.end() || it->second == was || key.rfind("[[", 0) == 0) continue;
+    const auto close = key.find("] ");        // "[section] key" -> "section.key"
+    const std::string value = was.substr(3);  // " = V" -> "V"
+    if (close == std::string::npos || value.find('\'') != std::string::npos) continue;
+    out.push_back(fmt::format("--set {}.{}='{}'", key.substr(1, close - 1), key.substr(close + 2), value));
+  }
+  return out;
+}
+
 std::optional<std::string> restart_legacy_conflict(const std::vector<std::string>& added) {
   // Keys added with a default other than the behaviour before them: a checkpoint without one ran the old way,
   // and the stages recomputed on restart (the gas run) must too.
@@ -665,13 +681,20 @@ int run_case(const Case& c, const std::string& resolved_toml, const RunOptions& 
       throw InputError(fmt::format("--restart: {} (run the case without --restart first)", e.what()));
     }
     const auto new_keys = restart_new_keys(restart->get_text("run.resolved_toml"), resolved_toml);
-    if (!new_keys)
+    if (!new_keys) {
+      // A changed default (not the deck's own change) is the common case: say how to keep the old value.
+      const auto sets = restart_continue_sets(restart->get_text("run.resolved_toml"), resolved_toml);
       throw InputError(fmt::format(
           "--restart: the deck differs from the one {} was written with (only time.end and "
-          "the [output] keys may change): {}; compare with {}",
+          "the [output] keys may change): {}; compare with {}{}",
           checkpoint_path.string(),
           fmt::join(restart_changed_keys(restart->get_text("run.resolved_toml"), resolved_toml), "; "),
-          (opt.out_dir / "resolved.toml").string()));
+          (opt.out_dir / "resolved.toml").string(),
+          sets.empty() ? std::string()
+                       : fmt::format(". To continue the run as it was written (a default may have changed "
+                                     "since), add {}",
+                                     fmt::join(sets, " "))));
+    }
     if (restart_provenance(restart->get_text("run.resolved_toml")) != restart_provenance(resolved_toml))
       spdlog::warn("--restart: {} was written by another build ({}); this is {}", checkpoint_path.string(),
                    restart_provenance(restart->get_text("run.resolved_toml")),

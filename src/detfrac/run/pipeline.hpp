@@ -61,6 +61,11 @@ std::optional<std::vector<std::string>> restart_new_keys(const std::string& save
 // When restart_new_keys refuses: each key of `saved` that `now` changes or lacks, as "[section] key: was
 // V, now W" (or "... (gone: ...)"), for the error to name.
 std::vector<std::string> restart_changed_keys(const std::string& saved, const std::string& now);
+// The --set options that give `now` the values `saved` had for the keys it changed ("--set
+// section.key='value'"), so that a checkpoint whose deck default has changed since (fracture.
+// cohesive_unloading: "bounded" in sessions 40-42, "mixed" from 43) can be continued as it was run. Keys of
+// an array of tables, keys gone from this build and values a shell quote cannot carry are left out.
+std::vector<std::string> restart_continue_sets(const std::string& saved, const std::string& now);
 // Among the keys restart_new_keys found added, one whose default differs from the behaviour before it was
 // added (gas.ignition: "hot_region" before session 26) and that the deck does not set to that behaviour: the
 // error's text (the key, the value it must take, how to set it), or nothing.
