@@ -554,35 +554,50 @@ std::optional<std::vector<std::string>> restart_new_keys(const std::string& save
   return added;
 }
 
-std::vector<std::string> restart_changed_keys(const std::string& saved, const std::string& now) {
+namespace {
+
+// Each key of `saved` that `now` changes or lacks: its "[section] key", its " = V" in saved, and its " = W"
+// in now (nullopt: gone), in saved's order.
+struct ChangedKey {
+  std::string key, was;
+  std::optional<std::string> now;
+};
+std::vector<ChangedKey> changed_keys(const std::string& saved, const std::string& now) {
   std::map<std::string, std::string> now_value;
   for (const auto& l : restart_identity(now)) now_value[line_key(l)] = l.substr(line_key(l).size());
-  std::vector<std::string> out;
+  std::vector<ChangedKey> out;
   for (const auto& l : restart_identity(saved)) {
     const std::string key = line_key(l), was = l.substr(key.size());
     const auto it = now_value.find(key);
     if (it == now_value.end())
-      out.push_back(fmt::format("{} (gone: this build has no such key)", key));
+      out.push_back({key, was, std::nullopt});
     else if (it->second != was)
-      out.push_back(fmt::format("{}: was{}, now{}", key, was.substr(2), it->second.substr(2)));
+      out.push_back({key, was, it->second});
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> restart_changed_keys(const std::string& saved, const std::string& now) {
+  std::vector<std::string> out;
+  for (const auto& c : changed_keys(saved, now))
+    out.push_back(c.now ? fmt::format("{}: was{}, now{}", c.key, c.was.substr(2), c.now->substr(2))
+                        : fmt::format("{} (gone: this build has no such key)", c.key));
   // A deck may also differ only in the order of its lines (a build that moved a key).
   if (out.empty()) out.push_back("the same keys and values, in another order");
   return out;
 }
 
 std::vector<std::string> restart_continue_sets(const std::string& saved, const std::string& now) {
-  std::map<std::string, std::string> now_value;
-  for (const auto& l : restart_identity(now)) now_value[line_key(l)] = l.substr(line_key(l).size());
   std::vector<std::string> out;
-  for (const auto& l : restart_identity(saved)) {
-    const std::string key = line_key(l), was = l.substr(key.size());
-    const auto it = now_value.find(key);
-    if (it == now_value.end() || it->second == was || key.rfind("[[", 0) == 0) continue;
-    const auto close = key.find("] ");        // "[section] key" -> "section.key"
-    const std::string value = was.substr(3);  // " = V" -> "V"
+  for (const auto& c : changed_keys(saved, now)) {
+    if (!c.now || c.key.rfind("[[", 0) == 0) continue;
+    const auto close = c.key.find("] ");        // "[section] key" -> "section.key"
+    const std::string value = c.was.substr(3);  // " = V" -> "V"
     if (close == std::string::npos || value.find('\'') != std::string::npos) continue;
-    out.push_back(fmt::format("--set {}.{}='{}'", key.substr(1, close - 1), key.substr(close + 2), value));
+    out.push_back(
+        fmt::format("--set {}.{}='{}'", c.key.substr(1, close - 1), c.key.substr(close + 2), value));
   }
   return out;
 }
