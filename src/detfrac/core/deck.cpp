@@ -506,8 +506,10 @@ std::vector<KeySpec> build_schema() {
       "can give back more than a tenth of G_c A, and where the sources were), branch for the rest, which "
       "give back at most a tenth of G_c A per closing and whose force is never taken off in one call. "
       "Reported per run as `fracture.cohesive.returned_J`. mixed is the default from session 43: no source "
-      "tie, and the cracks of the branch law, where the bounded law's hold on the ordinary ties ran them "
-      "further (docs/validation.md \"Session 43\"; its regression band there). bounded was the default in "
+      "tie in the regression deck's fourteen members (a few small ones, all held ties, as under bounded, on "
+      "the shipped 2 in and 3 in run on to 1.2 ms), and the cracks of the branch law, where the bounded "
+      "law's hold on the ordinary ties ran them further (docs/validation.md \"Session 43\"; its regression "
+      "band there). bounded was the default in "
       "sessions 40-42 and branch before: a record's resolved.toml from before session 38 has no such key, "
       "so rerun it with --set fracture.cohesive_unloading='\"branch\"'; a checkpoint of sessions 40-42 "
       "continues with '\"bounded\"' (the refusal of --restart names the --set).",
