@@ -60,7 +60,8 @@ check '[ -n "$(rj whole)" ] && awk -v r="$(rj whole)" "BEGIN { exit !(r + 0 > 0)
 # continued run must again equal the run in one go. At 8 MPa the cracks cut loose fragments whose columns are
 # released (with the mixed tie law, the default from session 43: none by 70 us, 1 by 80 and 90 us, 3 by 95 us;
 # the bounded law of sessions 40-42: 3 by 60 us, 4 by 70 and 80 us, 5 by 95 us; the branch law before: 2 by
-# 80 us, 3 by 90 us), so the split at 80 us falls after a release and before another: the restart must rebuild the released set and the column sums, and release the next one itself.
+# 80 us, 3 by 90 us), so the split at 80 us falls after a release and before another: the restart must
+# rebuild the released set and the column sums, and release the next one itself.
 W=(--set 'load.pressure="8 MPa"' --set time.through_wall_inertia=9)
 run --out wall_whole --set 'time.end="95 us"' "${W[@]}"
 check '[ $? -eq 0 ]' "through-wall scaling: run in one go"
