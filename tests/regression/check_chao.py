@@ -95,10 +95,8 @@ def main(argv):
     fails = []
     # The band is the mixed tie law's: a run with another law (the shipped member with the bounded law lies
     # inside it) would pass for the wrong reason.
-    law = None
-    for line in (Path(argv[0]) / "resolved.toml").read_text().splitlines():
-        if line.strip().startswith("cohesive_unloading"):
-            law = line.split("=", 1)[1].split("#", 1)[0].strip().strip('"')
+    law = chao_metrics.fracture.deck_value((Path(argv[0]) / "resolved.toml").read_text(), "fracture",
+                                           "cohesive_unloading")
     ok = law == TIE_LAW
     print(f"{'ok  ' if ok else 'FAIL'} tie law {law!r}: the band's {TIE_LAW!r} (fracture.cohesive_unloading)")
     if not ok:
