@@ -14,6 +14,8 @@ links separated by T_S seconds (the crack numbers of an earlier moment of the sa
 are then those of the last frame at or before T_S in ligament_history.csv (runs before session 25 have none:
 the end's), a side counts as severed when its severance time (the first frame found so) is at or before T_S,
 and the other ligaments and the tip speeds stay those of the run's end (summary.json holds them only there).
+A frame is written at the first step at or past its time (0.59 ms ends at 0.5900075 ms), so "at or before
+T_S" allows one time step (summary.json's dt_s): otherwise --until 0.00059 would read the 0.5 ms row.
 
 Definitions (in the reference configuration, angles from the notch line in [-180, 180)):
   * the crack of a side: the broken links beyond that notch end (z below the notch start, or above its
@@ -117,9 +119,11 @@ def metrics(out, until_s=None):
         keep = cm["t"] <= until_s
         cm = {k: v[keep] for k, v in cm.items()}
         res["until_s"] = until_s
+    # The frames of T_S are written within one step after it.
+    frame_until_s = None if until_s is None else until_s * (1 + 1e-9) + float(summary.get("dt_s", 0.0))
     if until_s is not None and (out / "ligament_history.csv").exists():
         lh = np.genfromtxt(out / "ligament_history.csv", delimiter=",", names=True, ndmin=1)
-        before = lh[lh["time_s"] <= until_s * (1 + 1e-9)]
+        before = lh[lh["time_s"] <= frame_until_s]
         if len(before):
             res["ligament_upstream"] = int(before["ligament_upstream"][-1])
             res["ligament_downstream"] = int(before["ligament_downstream"][-1])
@@ -129,7 +133,7 @@ def metrics(out, until_s=None):
         # Severed by T_S: the severance time (the first frame found so) at or before it.
         for side in ("upstream", "downstream"):
             t = res[f"severed_{side}_time_s"]
-            if t is not None and t > until_s * (1 + 1e-9):
+            if t is not None and t > frame_until_s:
                 res[f"severed_{side}"] = False
                 res[f"severed_{side}_time_s"] = None
     z0, z1 = info["zc"] - 0.5 * info["ln"], info["zc"] + 0.5 * info["ln"]

@@ -7,7 +7,8 @@ branched, with a 180 deg extent; the upstream side stays at theta = 0, unbranche
 touch no notch region: a ring of 270 deg at z = 0.74 m (a beam-bending crack) and a 40 deg patch at z = 5 mm
 (an end crack). The axial lengths and extents must come back to the spacing of the drawn points, and the remote
 cracks with their links, axial ranges, extents and first breaks, largest first; with --until, the ligaments of
-a hand-written ligament_history.csv at that moment and the severance from its time on.
+a hand-written ligament_history.csv at that moment (a frame up to one time step late counts as that
+moment's) and the severance from its time on.
 Usage: test_chao_metrics.py"""
 import json
 import sys
@@ -103,6 +104,20 @@ def main():
         g = chao_metrics.metrics(out)
         if (g["ligament_upstream"], g["ligament_downstream"], g["ligament_unbroken_downstream"]) != (0, 40, 30):
             fails.append("without --until the ligaments are not the summary's")
+        # A frame is written at the first step at or past its time: with dt_s = 50 ns the frame at
+        # 1e-3 + 30 ns is the frame of 1e-3 (one step late), the one at 1.5e-3 + 80 ns is not (two steps late).
+        sm = json.loads((out / "summary.json").read_text())
+        sm["dt_s"] = 5.0e-8
+        sm["fracture"]["severed_upstream_time_s"] = 1.5e-3 + 8.0e-8
+        (out / "summary.json").write_text(json.dumps(sm))
+        (out / "ligament_history.csv").write_text(
+            "time_s,ligament_upstream,ligament_downstream\n0,288,288\n1.00003e-3,120,200\n1.50008e-3,0,90\n")
+        for t, want in ((1e-3, (120, 200, False)), (1.5e-3, (120, 200, False)), (1.5001e-3, (0, 90, True))):
+            g = chao_metrics.metrics(out, until_s=t)
+            got = (g["ligament_upstream"], g["ligament_downstream"], g["severed_upstream"])
+            if got != want:
+                fails.append(f"--until {t} with frames a step late: ligaments up / down, severed up {got}, "
+                             f"expected {want}")
     for name, got, want, tol in checks:
         ok = abs(got - want) <= tol
         print(f"{'ok  ' if ok else 'FAIL'} {name}: {got:.6g} (expected {want:.6g} +- {tol:g})")
