@@ -43,6 +43,17 @@ def arc(z, th0_deg, th1_deg, t):
     return [(z, th % 360.0, t) for th in np.arange(th0_deg, th1_deg + 1e-9, 2.0)]
 
 
+def until_mismatches(out, cases, label):
+    """The --until cases (t, (ligament up, ligament down, severed up)) that chao_metrics gets wrong."""
+    bad = []
+    for t, want in cases:
+        g = chao_metrics.metrics(out, until_s=t)
+        got = (g["ligament_upstream"], g["ligament_downstream"], g["severed_upstream"])
+        if got != want:
+            bad.append(f"--until {t}{label}: ligaments up / down, severed up {got}, expected {want}")
+    return bad
+
+
 def main():
     a_up, a_dn = 0.030, 0.050
     zc, ln = 0.457, 0.0254
@@ -96,11 +107,8 @@ def main():
             "ligament_intact_particles_upstream": 288, "ligament_intact_particles_downstream": 288}}))
         (out / "ligament_history.csv").write_text(
             "time_s,ligament_upstream,ligament_downstream\n0,288,288\n1e-3,120,200\n1.5e-3,0,90\n2e-3,0,40\n")
-        for t, want in ((1.2e-3, (120, 200, False)), (1.5e-3, (0, 90, True)), (3e-3, (0, 40, True))):
-            g = chao_metrics.metrics(out, until_s=t)
-            got = (g["ligament_upstream"], g["ligament_downstream"], g["severed_upstream"])
-            if got != want:
-                fails.append(f"--until {t}: ligaments up / down, severed up {got}, expected {want}")
+        fails += until_mismatches(out, ((1.2e-3, (120, 200, False)), (1.5e-3, (0, 90, True)), (3e-3, (0, 40, True))),
+                                  "")
         g = chao_metrics.metrics(out)
         if (g["ligament_upstream"], g["ligament_downstream"], g["ligament_unbroken_downstream"]) != (0, 40, 30):
             fails.append("without --until the ligaments are not the summary's")
@@ -112,12 +120,8 @@ def main():
         (out / "summary.json").write_text(json.dumps(sm))
         (out / "ligament_history.csv").write_text(
             "time_s,ligament_upstream,ligament_downstream\n0,288,288\n1.00003e-3,120,200\n1.50008e-3,0,90\n")
-        for t, want in ((1e-3, (120, 200, False)), (1.5e-3, (120, 200, False)), (1.5001e-3, (0, 90, True))):
-            g = chao_metrics.metrics(out, until_s=t)
-            got = (g["ligament_upstream"], g["ligament_downstream"], g["severed_upstream"])
-            if got != want:
-                fails.append(f"--until {t} with frames a step late: ligaments up / down, severed up {got}, "
-                             f"expected {want}")
+        fails += until_mismatches(out, ((1e-3, (120, 200, False)), (1.5e-3, (120, 200, False)),
+                                        (1.5001e-3, (0, 90, True))), " with frames a step late")
     for name, got, want, tol in checks:
         ok = abs(got - want) <= tol
         print(f"{'ok  ' if ok else 'FAIL'} {name}: {got:.6g} (expected {want:.6g} +- {tol:g})")
