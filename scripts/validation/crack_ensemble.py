@@ -16,6 +16,7 @@ A chaotic deck's members are exchangeable draws, so these say whether a change m
 chaos does; |z| or |Δ/SE| near 2 or beyond is a change, near 1 or below is not shown.
 """
 import csv
+import itertools
 import math
 import statistics as st
 import sys
@@ -76,6 +77,26 @@ def mann_whitney(a, b):
     var = na * nb / 12.0 * (n + 1 - ties / (n * (n - 1)))
     z = (u - na * nb / 2.0) / math.sqrt(var) if var > 0 else 0.0
     return u, z
+
+
+def mann_whitney_p(a, b, max_splits=200_000):
+    """One-sided p of U (pairs with a above b, ties ½) at least as large as observed, if the a + b members were
+    exchangeable: exact, over every split of the pooled values into groups of len(a) and len(b), while there are
+    at most max_splits of them (5 + 5 members: 252); beyond, the tie-corrected normal z's upper tail. Returns
+    (p, exact). Small ensembles need the exact form: two members wholly above three have p = 1/10, where the
+    normal tail says 0.042."""
+    u_obs, z = mann_whitney(a, b)
+    na, pooled = len(a), list(a) + list(b)
+    if math.comb(len(pooled), na) > max_splits:
+        return 0.5 * math.erfc(z / math.sqrt(2.0)), False
+    total = hits = 0
+    for picked in itertools.combinations(range(len(pooled)), na):
+        chosen = set(picked)
+        u = mann_whitney([pooled[k] for k in picked],
+                         [pooled[k] for k in range(len(pooled)) if k not in chosen])[0]
+        total += 1
+        hits += u >= u_obs - 1e-9
+    return hits / total, True
 
 
 def report(ens, against, md):

@@ -5,7 +5,7 @@ summary's ligament_particles_*) from the runs' ligament_history.csv (written eve
 docs/outputs.md), side by side at chosen times, how long each side has stood, and a picture.
 
     /usr/bin/python3 scripts/validation/ligament_history.py DIR[=LABEL] ... [--at T1,T2,... (ms)]
-        [--markdown] [--png FILE] [--ensemble [--arrest-window W (ms, default 0.5)]]
+        [--markdown] [--png FILE] [--ensemble [--arrest-window W (ms, default 0.5)] [--against LABEL]]
 
 Rows are taken as the last row at or before T + 1 µs (the rows fall on the solid's steps, a few ns past the
 interval's multiples); "—" before the first row or past the last. "standing since" is the time of the last row whose value differs from the row before
@@ -19,12 +19,22 @@ how many members reached it, how many of those had severed each side by then, an
 side's ligament. "standing" counts the members whose side, cracked but unsevered, has stood unchanged for at
 least the arrest window up to their last row (a finite window cannot prove arrest; the count says which members are
 candidates). The picture then colours by ensemble.
+
+--against LABEL (with --ensemble): is each other ensemble nearer severance than that one beyond the chaos? Per
+side, at each --at time (the members that reached it) and at the members' last rows: the Mann-Whitney U, the
+pairs (member, reference member) whose ligament is the smaller, ties ½, of n_a n_b, and its one-sided p, the
+chance of a U at least as large if the two ensembles' members were exchangeable draws of one (exact over every
+split of the pooled members, crack_ensemble.mann_whitney_p). U = n_a n_b with p = 1/C(n_a + n_b, n_a) is the
+strongest a pair of ensembles of that size can show: 1/10 for 2 against 3 members, 1/252 for 5 against 5.
 """
 import json
 import sys
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import crack_ensemble  # noqa: E402
 
 ROW_TOLERANCE_S = 1e-6
 
@@ -148,6 +158,52 @@ def ensemble_markdown(rows, window_ms):
     return "\n".join(lines)
 
 
+def compare_rows(runs, at_ms, against):
+    """Per other ensemble and time (None: the members' last rows): dicts of label, t_ms, and per side n (members
+    there), n_ref, u (pairs with the member's ligament below the reference member's, ties ½) and p (one-sided,
+    exact while crack_ensemble.mann_whitney_p can enumerate), p_exact."""
+    ens = groups(runs)
+    ref = ens[against]
+
+    def values(members, side, t):
+        if t is None:
+            return [int(r[side][-1]) for r in members]
+        return [v for v in (value_at(r["t_s"], r[side], t * 1e-3) for r in members) if v is not None]
+
+    rows = []
+    for label, members in ens.items():
+        if label == against:
+            continue
+        for t in list(at_ms) + [None]:
+            row = {"label": label, "against": against, "t_ms": t}
+            for side in ("up", "down"):
+                a, b = values(members, side, t), values(ref, side, t)
+                row[f"{side}_n"], row[f"{side}_n_ref"] = len(a), len(b)
+                if a and b:
+                    # The reference above the member is the member nearer severance.
+                    row[f"{side}_u"] = crack_ensemble.mann_whitney(b, a)[0]
+                    row[f"{side}_p"], row[f"{side}_p_exact"] = crack_ensemble.mann_whitney_p(b, a)
+                else:
+                    row[f"{side}_u"] = row[f"{side}_p"] = row[f"{side}_p_exact"] = None
+            rows.append(row)
+    return rows
+
+
+def compare_markdown(rows):
+    def side(r, s):
+        if r[f"{s}_u"] is None:
+            return "—"
+        p = f"p = {r[f'{s}_p']:.3g}" + ("" if r[f"{s}_p_exact"] else " (normal)")
+        return f"U = {r[f'{s}_u']:g} of {r[f'{s}_n'] * r[f'{s}_n_ref']} ({r[f'{s}_n']} × {r[f'{s}_n_ref']}); {p}"
+
+    lines = ["| ensemble | against | t (ms) | upstream: pairs nearer severance, U; one-sided p | downstream: the same |",
+             "|---|---|---|---|---|"]
+    for r in rows:
+        when = f"{r['t_ms']:g}" if r["t_ms"] is not None else "last rows"
+        lines.append(f"| {r['label']} | {r['against']} | {when} | {side(r, 'up')} | {side(r, 'down')} |")
+    return "\n".join(lines)
+
+
 def picture(runs, png, by_ensemble=False):
     import matplotlib
 
@@ -178,7 +234,7 @@ def picture(runs, png, by_ensemble=False):
 
 
 def main(argv):
-    opts = {"--at": None, "--png": None, "--arrest-window": "0.5"}
+    opts = {"--at": None, "--png": None, "--arrest-window": "0.5", "--against": None}
     args, k = [], 0
     while k < len(argv):
         if argv[k] in opts and k + 1 < len(argv):
@@ -212,6 +268,12 @@ def main(argv):
         except (OSError, ValueError, KeyError) as e:
             print(f"ligament_history: {a}: {e}", file=sys.stderr)
             return 1
+    if opts["--against"] is not None:
+        labels = list(groups(runs))
+        if "--ensemble" not in argv or opts["--against"] not in labels:
+            print(f"ligament_history: --against {opts['--against']}: expected, with --ensemble, one of the labels "
+                  f"given ({', '.join(labels)})", file=sys.stderr)
+            return 2
     if "--ensemble" in argv:
         rows = ensemble_rows(runs, at_ms, window_ms)
         if "--markdown" in argv:
@@ -219,6 +281,14 @@ def main(argv):
         else:
             for row in rows:
                 print(json.dumps(row))
+        if opts["--against"] is not None:
+            comp = compare_rows(runs, at_ms, opts["--against"])
+            if "--markdown" in argv:
+                print()
+                print(compare_markdown(comp))
+            else:
+                for row in comp:
+                    print(json.dumps(row))
     elif "--markdown" in argv:
         print(markdown(runs, at_ms))
     else:

@@ -11,6 +11,10 @@ published from the regression ensembles.
   two ensembles' means and sds (50.1 ± 9.1 / 66.4 ± 26.7, 43.2 ± 9.5 / 42.9 ± 12.4), and session 43's: the
   mixed law's fourteen 43.5 ± 8.8 / 49.8 ± 15.5, 16.6 mm (2.0 SE) shorter downstream than bounded, 1.3 SE
   from branch.
+- The exact one-sided p of U (every split of the pooled members): two members wholly above three, 1/C(5, 2) =
+  0.1; five above five, 1/252; a = (3, 4) against b = (1, 3), U = 3.5, and of the six splits of (1, 3, 3, 4)
+  into two and two only the two that put (3, 4) in a reach 3.5, so p = 1/3; the reverse has U = 0.5, which no
+  split goes below, so p = 1; beyond max_splits the tie-corrected normal tail ½ erfc(z/√2).
 - A malformed --add, an unknown --against and a missing table each exit 2.
 Usage: test_crack_ensemble.py"""
 import math
@@ -43,6 +47,16 @@ def main():
     u_rev, z_rev = ce.mann_whitney([1.0, 2.0, 2.0], [1.0, 1.0, 2.0])
     close(u + u_rev, 9.0, 0, "U_a + U_b = n_a n_b", fails)
     close(z_rev, -z, 1e-12, "z antisymmetric", fails)
+    for a, b, want in (([5.0, 6.0], [0.0, 1.0, 2.0], 0.1), ([5.0, 6.0, 7.0, 8.0, 9.0], [0.0, 1.0, 2.0, 3.0, 4.0], 1 / 252),
+                       ([3.0, 4.0], [1.0, 3.0], 1 / 3), ([1.0, 3.0], [3.0, 4.0], 1.0)):
+        p, exact = ce.mann_whitney_p(a, b)
+        close(p, want, 1e-12, f"exact p of {a} against {b}", fails)
+        if not exact:
+            fails.append(f"{a} against {b}: not enumerated")
+    p, exact = ce.mann_whitney_p([5.0, 6.0], [0.0, 1.0, 2.0], max_splits=1)
+    close(p, 0.5 * math.erfc(3.0 / math.sqrt(3.0) / math.sqrt(2.0)), 1e-12, "normal tail beyond max_splits", fails)
+    if exact:
+        fails.append("max_splits = 1 still enumerated")
 
     ens = ce.read_table(ce.TABLE)
     for name, (mu, su, md, sd) in {"bounded": (50.1, 9.1, 66.4, 26.7), "branch": (43.2, 9.5, 42.9, 12.4),

@@ -5,7 +5,10 @@ before it, "—" before the first row and past the last; "standing since" the ti
 severed from its first row at 0; the picture a PNG; bad --at exit 2, a missing folder exit 1. With --ensemble,
 runs sharing a label are one ensemble: per time the members that reached it, the severed count and the median
 and range, and at the last rows the members standing (cracked, unsevered, unchanged for the window), worked out
-by hand from the rows below.
+by hand from the rows below. With --against E, B against E per side by Mann-Whitney: at 0.2 ms B's one member
+(0 / 20) lies below both of E's (200 / 250 and 288 / 288), U = 2 of 2, and of the three ways to pick one of the
+three pooled values only B's own reaches 2, so p = 1/3; an --against label not given, or --against without
+--ensemble, exits 2.
 Usage: test_ligament_history.py"""
 import json
 import subprocess
@@ -83,6 +86,20 @@ def main():
         check("ensemble table last row of B", emd[7],
               "| run B | last row (0.300) | 1 of 1 | 1 severed; 0 [0–0]; 0 standing ≥ 0.1 ms | "
               "0 severed; 20 [20–20]; 1 standing ≥ 0.1 ms |")
+        comp = lh.compare_rows([ra_e, rb, rc], [0.2], "E")
+        check("--against: B against E at 0.2 ms and at the last rows", [(r["label"], r["t_ms"]) for r in comp],
+              [("run B", 0.2), ("run B", None)])
+        check("B nearer severance than E at 0.2 ms, both sides",
+              [(comp[0][f"{s}_u"], comp[0][f"{s}_n"], comp[0][f"{s}_n_ref"]) for s in ("up", "down")],
+              [(2.0, 1, 2), (2.0, 1, 2)])
+        check("its exact p", (comp[0]["up_p"], comp[0]["up_p_exact"]), (1 / 3, True))
+        check("last rows (B 0 / 20; E 150 / 240 and 288 / 288): U", (comp[1]["up_u"], comp[1]["down_u"]), (2.0, 2.0))
+        check("--against table row", lh.compare_markdown(comp).splitlines()[2],
+              "| run B | E | 0.2 | U = 2 of 2 (1 × 2); p = 0.333 | U = 2 of 2 (1 × 2); p = 0.333 |")
+        for args, what in (([f"{a}=E", "--ensemble", "--against", "F"], "an --against label not given"),
+                           ([f"{a}=E", "--against", "E"], "--against without --ensemble")):
+            r = subprocess.run([sys.executable, str(SCRIPT), *args], capture_output=True, text=True)
+            check(f"{what} exits 2 and names the option", (r.returncode, "--against" in r.stderr), (2, True))
         r = subprocess.run([sys.executable, str(SCRIPT), f"{a}=E", f"{c}=E", "--ensemble", "--at", "0.2"],
                            capture_output=True, text=True)
         check("--ensemble JSON: a row per time and a last row", len(r.stdout.splitlines()), 2)
