@@ -2,18 +2,22 @@
 """crack_ensemble.py — the regression deck's crack lengths as ensembles, one per tie law (or any other change),
 and how far each lies from a reference ensemble beyond the chaos (docs/validation.md, sessions 38-43).
 
-    /usr/bin/python3 scripts/validation/crack_ensemble.py [--table CSV] [--add NAME=OUT_DIR[,OUT_DIR...]]...
+    /usr/bin/python3 scripts/validation/crack_ensemble.py [--table CSV | --no-table]
+                                                          [--add NAME=OUT_DIR[,OUT_DIR...]]... [--until T_S]
                                                           [--against NAME] [--markdown]
 
 The members come from the table (default docs/validation/runs/regression_ensembles.csv: law, safety, up_mm,
 down_mm, session; lines starting with # are comments) and from run folders given with --add (their axial crack
 past each notch end from chao_metrics.py, the same numbers as check_chao.py reads; NAME replaces a table
-ensemble of that name). For each ensemble and side: n, mean ± sample sd, median and range. Against the
+ensemble of that name; --until T_S reads them at that time, as chao_metrics.py --until does; --no-table leaves
+the table out, for ensembles of run folders alone). For each ensemble and side: n, mean ± sample sd, median and range. Against the
 reference (--against, default "mixed", the deck default from session 43): the difference of the means in mm
 and in standard errors of that difference (Welch: √(s_a²/n_a + s_b²/n_b)), and the Mann-Whitney U (pairs
 a > b, ties ½) with its normal z, corrected for ties: z = (U − n_a n_b/2) / √(n_a n_b/12 · (n + 1 − Σ(t³ − t)/(n (n − 1)))).
 A chaotic deck's members are exchangeable draws, so these say whether a change moves the cracks by more than the
-chaos does; |z| or |Δ/SE| near 2 or beyond is a change, near 1 or below is not shown.
+chaos does; |z| or |Δ/SE| near 2 or beyond is a change, near 1 or below is not shown. The two-sided p of U
+(exact over every split of the pooled members while there are at most 200,000, mann_whitney_p) is printed too,
+since for small ensembles the normal z overstates the evidence.
 """
 import csv
 import itertools
@@ -41,13 +45,14 @@ def read_table(path):
     return ens
 
 
-def from_runs(dirs):
-    """The axial crack past each notch end (mm) of each run folder, as chao_metrics.py measures it."""
+def from_runs(dirs, until_s=None):
+    """The axial crack past each notch end (mm) of each run folder, as chao_metrics.py measures it (at until_s,
+    or at the run's end)."""
     import chao_metrics
 
     e = {"up": [], "down": []}
     for d in dirs:
-        r = chao_metrics.metrics(d)
+        r = chao_metrics.metrics(d, until_s)
         e["up"].append(r["upstream"]["axial_length_m"] * 1e3)
         e["down"].append(r["downstream"]["axial_length_m"] * 1e3)
     return e
@@ -99,11 +104,18 @@ def mann_whitney_p(a, b, max_splits=200_000):
     return hits / total, True
 
 
+def two_sided_p(a, b):
+    """Two-sided p of U from the two one-sided ones (a above b, b above a), and whether it was enumerated."""
+    hi, exact = mann_whitney_p(a, b)
+    lo, _ = mann_whitney_p(b, a)
+    return min(1.0, 2.0 * min(hi, lo)), exact
+
+
 def report(ens, against, md):
     lines = []
     if md:
         lines.append("| ensemble | n | upstream (mm): mean ± sd, median, range | downstream (mm) | "
-                     f"vs {against}: Δ up (SE; U, z) | Δ down (SE; U, z) |")
+                     f"vs {against}: Δ up (SE; U, z, two-sided p) | Δ down (the same) |")
         lines.append("|---|---|---|---|---|---|")
     for name, e in ens.items():
         cells = []
@@ -117,10 +129,12 @@ def report(ens, against, md):
                 continue
             diff, se = welch(e[side], ens[against][side])
             u, z = mann_whitney(e[side], ens[against][side])
+            p, exact = two_sided_p(e[side], ens[against][side])
             nn = len(e[side]) * len(ens[against][side])
             # One member has no spread of its own, and a standard error from the other's alone overstates it.
             se_text = f"{diff / se:+.1f} SE" if min(len(e[side]), len(ens[against][side])) > 1 and se > 0 else "no SE"
-            comp.append(f"{diff:+.1f} mm ({se_text}; U = {u:g} of {nn}, z = {z:+.1f})")
+            comp.append(f"{diff:+.1f} mm ({se_text}; U = {u:g} of {nn}, z = {z:+.1f}, "
+                        f"p = {p:.2g}{'' if exact else ' normal'})")
         n = len(e["up"])
         if md:
             lines.append(f"| {name} | {n} | {cells[0]} | {cells[1]} | {comp[0]} | {comp[1]} |")
@@ -138,13 +152,18 @@ def main(argv):
     ap = argparse.ArgumentParser(prog="crack_ensemble.py", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--table", default=str(TABLE), help="the members' CSV (law, safety, up_mm, down_mm, session)")
+    ap.add_argument("--no-table", action="store_true", help="only the ensembles given with --add")
+    ap.add_argument("--until", type=float, default=None, metavar="T_S",
+                    help="read the --add run folders at this time (s), as chao_metrics.py --until")
     ap.add_argument("--add", action="append", default=[], metavar="NAME=DIRS",
                     help="an ensemble from run folders, comma-separated")
     ap.add_argument("--against", default="mixed", help="the reference ensemble (default mixed, the deck default)")
     ap.add_argument("--markdown", action="store_true", help="print a markdown table")
     a = ap.parse_args(argv)
+    if a.until is not None and not a.until > 0:
+        script_args.refuse(f"crack_ensemble.py: --until {a.until}: expected a positive time in s")
     try:
-        ens = read_table(a.table)
+        ens = {} if a.no_table else read_table(a.table)
     except (OSError, KeyError, ValueError) as e:
         script_args.refuse(f"crack_ensemble.py: --table {a.table}: {e} (a CSV with law, up_mm, down_mm)")
     for spec in a.add:
@@ -152,7 +171,7 @@ def main(argv):
         if not sep or not name or not dirs:
             script_args.refuse(f"crack_ensemble.py: --add {spec!r}: expected NAME=OUT_DIR[,OUT_DIR...]")
         try:
-            ens[name] = from_runs([d for d in dirs.split(",") if d])
+            ens[name] = from_runs([d for d in dirs.split(",") if d], a.until)
         except (OSError, KeyError, ValueError) as e:
             script_args.refuse(f"crack_ensemble.py: --add {name}: {e}")
     if a.against not in ens:

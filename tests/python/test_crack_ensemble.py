@@ -14,7 +14,9 @@ published from the regression ensembles.
 - The exact one-sided p of U (every split of the pooled members): two members wholly above three, 1/C(5, 2) =
   0.1; five above five, 1/252; a = (3, 4) against b = (1, 3), U = 3.5, and of the six splits of (1, 3, 3, 4)
   into two and two only the two that put (3, 4) in a reach 3.5, so p = 1/3; the reverse has U = 0.5, which no
-  split goes below, so p = 1; beyond max_splits the tie-corrected normal tail ½ erfc(z/√2).
+  split goes below, so p = 1; beyond max_splits the tie-corrected normal tail ½ erfc(z/√2). Two-sided: twice
+  the smaller one-sided p, so two wholly above three 0.2, either way round.
+- --no-table with nothing added has no ensemble for --against, and --until 0, each exit 2.
 - A malformed --add, an unknown --against and a missing table each exit 2.
 Usage: test_crack_ensemble.py"""
 import math
@@ -58,6 +60,10 @@ def main():
     if exact:
         fails.append("max_splits = 1 still enumerated")
 
+    for a, b in (([5.0, 6.0], [0.0, 1.0, 2.0]), ([0.0, 1.0, 2.0], [5.0, 6.0])):
+        close(ce.two_sided_p(a, b)[0], 0.2, 1e-12, f"two-sided p of {a} against {b}", fails)
+    close(ce.two_sided_p([3.0, 4.0], [1.0, 3.0])[0], 2 / 3, 1e-12, "two-sided p with a tie", fails)
+
     ens = ce.read_table(ce.TABLE)
     for name, (mu, su, md, sd) in {"bounded": (50.1, 9.1, 66.4, 26.7), "branch": (43.2, 9.5, 42.9, 12.4),
                                    "mixed": (43.5, 8.8, 49.8, 15.5)}.items():
@@ -81,7 +87,8 @@ def main():
     close(d / se, 1.3, 0.05, "session 43 mixed - branch downstream Δ/SE", fails)
 
     with tempfile.TemporaryDirectory() as tmp:
-        for args in (["--add", "nodirs"], ["--against", "nosuchlaw"], ["--table", str(Path(tmp) / "none.csv")]):
+        for args in (["--add", "nodirs"], ["--against", "nosuchlaw"], ["--table", str(Path(tmp) / "none.csv")],
+                     ["--no-table"], ["--until", "0"]):
             p = subprocess.run([sys.executable, str(SCRIPT), *args], capture_output=True, text=True)
             if p.returncode != 2 or not p.stderr.strip():
                 fails.append(f"{args}: exit {p.returncode}, stderr {p.stderr!r}")
