@@ -72,7 +72,7 @@ def welch(a, b):
 
 def mann_whitney(a, b):
     """U (pairs with a above b, ties counted ½) and its tie-corrected normal z."""
-    u = sum(1.0 if x > y else 0.5 if x == y else 0.0 for x in a for y in b)
+    u = u_score(a, b)
     na, nb = len(a), len(b)
     n = na + nb
     counts = {}
@@ -84,6 +84,24 @@ def mann_whitney(a, b):
     return u, z
 
 
+def u_score(a, b):
+    """U alone: pairs with a above b, ties ½."""
+    return sum(1.0 if x > y else 0.5 if x == y else 0.0 for x in a for y in b)
+
+
+def split_us(a, b, max_splits):
+    """U of every split of the pooled a + b values into groups of len(a) and len(b) (the first group's), or None
+    if there are more than max_splits splits."""
+    na, pooled = len(a), list(a) + list(b)
+    if math.comb(len(pooled), na) > max_splits:
+        return None
+    us = []
+    for picked in itertools.combinations(range(len(pooled)), na):
+        chosen = set(picked)
+        us.append(u_score([pooled[k] for k in picked], [pooled[k] for k in range(len(pooled)) if k not in chosen]))
+    return us
+
+
 def mann_whitney_p(a, b, max_splits=200_000):
     """One-sided p of U (pairs with a above b, ties ½) at least as large as observed, if the a + b members were
     exchangeable: exact, over every split of the pooled values into groups of len(a) and len(b), while there are
@@ -91,24 +109,23 @@ def mann_whitney_p(a, b, max_splits=200_000):
     (p, exact). Small ensembles need the exact form: two members wholly above three have p = 1/10, where the
     normal tail says 0.042."""
     u_obs, z = mann_whitney(a, b)
-    na, pooled = len(a), list(a) + list(b)
-    if math.comb(len(pooled), na) > max_splits:
+    us = split_us(a, b, max_splits)
+    if us is None:
         return 0.5 * math.erfc(z / math.sqrt(2.0)), False
-    total = hits = 0
-    for picked in itertools.combinations(range(len(pooled)), na):
-        chosen = set(picked)
-        u = mann_whitney([pooled[k] for k in picked],
-                         [pooled[k] for k in range(len(pooled)) if k not in chosen])[0]
-        total += 1
-        hits += u >= u_obs - 1e-9
-    return hits / total, True
+    return sum(u >= u_obs - 1e-9 for u in us) / len(us), True
 
 
-def two_sided_p(a, b):
-    """Two-sided p of U from the two one-sided ones (a above b, b above a), and whether it was enumerated."""
-    hi, exact = mann_whitney_p(a, b)
-    lo, _ = mann_whitney_p(b, a)
-    return min(1.0, 2.0 * min(hi, lo)), exact
+def two_sided_p(a, b, max_splits=200_000):
+    """Two-sided p of U: twice the smaller tail, P(U >= observed) or P(U <= observed), from one enumeration (b
+    above a in a split is n_a n_b - U, so the lower tail of U is b's upper one); whether it was enumerated."""
+    u_obs, z = mann_whitney(a, b)
+    us = split_us(a, b, max_splits)
+    if us is None:
+        tail = 0.5 * math.erfc(abs(z) / math.sqrt(2.0))
+        return min(1.0, 2.0 * tail), False
+    hi = sum(u >= u_obs - 1e-9 for u in us) / len(us)
+    lo = sum(u <= u_obs + 1e-9 for u in us) / len(us)
+    return min(1.0, 2.0 * min(hi, lo)), True
 
 
 def report(ens, against, md):
