@@ -86,6 +86,10 @@ add_test(NAME ligament_state_synthetic
   COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ligament_state.py)
 set_tests_properties(ligament_state_synthetic PROPERTIES LABELS unit)
 
+add_test(NAME notch_stress_synthetic
+  COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_notch_stress.py)
+set_tests_properties(notch_stress_synthetic PROPERTIES LABELS unit)
+
 add_executable(detfrac_verification_tests ${DETFRAC_VERIFICATION_TEST_SOURCES})
 target_link_libraries(detfrac_verification_tests PRIVATE detfrac_lib GTest::gtest_main detfrac_warnings)
 gtest_discover_tests(detfrac_verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
