@@ -71,6 +71,18 @@ TEST(Deck, WrongDimensionNamesExpectedUnit) {
                {"deck.toml:2", "tube.length", "expected a length in m", "pressure"});
 }
 
+// The contract (DESIGN.md): a deck value is an SI number or a string with units. A unitless string is a
+// unit left out, and taking it as SI would turn "0.35" meant in ms into a run of 0.35 s.
+TEST(Deck, UnitlessStringIsRefusedForADimensionedKey) {
+  expect_error("[time]\nend = \"0.35\"\n",
+               {"deck.toml:2", "time.end", "\"0.35\" has no unit", "time", "number 0.35 (in s)"});
+  expect_error("[notch]\ntheta = \"1.5\"\n", {"notch.theta", "has no unit", "(in rad)"});
+  expect_error("", {"time.end", "has no unit"}, {"time.end=\"0.35\""});
+  // the number stays SI, and the string with its unit is read as before
+  EXPECT_DOUBLE_EQ(deck::load_text("[time]\nend = 0.35\n", "d.toml").value.time.end_s, 0.35);
+  EXPECT_NEAR(deck::load_text("[time]\nend = \"0.35 ms\"\n", "d.toml").value.time.end_s, 3.5e-4, 1e-18);
+}
+
 TEST(Deck, NonPositiveSizes) {
   expect_error("[tube]\nwall_thickness = \"-0.89 mm\"\n", {"tube.wall_thickness", "out of range", "> 0 m"});
   expect_error("[particles]\nspacing = 0\n", {"particles.spacing", "> 0 m"});

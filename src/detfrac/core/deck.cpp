@@ -816,7 +816,18 @@ class Validator {
         } else if (auto s = n.as_string(); s && spec.kind == Kind::quantity) {
           try {
             auto q = units::parse_quantity(s->get());
-            if (!(q.dim == spec.dim) && !(q.dim == units::dimensionless())) {
+            // A string is how a deck carries a unit (DESIGN.md), so one without it is a unit left out, not
+            // an SI value: "0.35" meant as 0.35 ms would otherwise run a thousand times longer.
+            if (q.dim == units::dimensionless() && !(spec.dim == units::dimensionless())) {
+              error(where, path,
+                    fmt::format("\"{}\" has no unit; write the {} with its unit (such as {}) or as the "
+                                "number {} (in {})",
+                                s->get(), units::describe(spec.dim),
+                                spec.default_literal.empty() ? "\"1 " + unit + "\"" : spec.default_literal,
+                                format_number(q.value_si), unit));
+              return std::nullopt;
+            }
+            if (!(q.dim == spec.dim)) {
               error(where, path,
                     fmt::format("expected a {} in {}, got \"{}\" which is a {}", units::describe(spec.dim),
                                 unit, s->get(), units::describe(q.dim)));
@@ -1373,7 +1384,9 @@ std::string markdown_reference() {
        "MPa\"`, "
        "`\"0.4 ms\"`, `\"30 deg\"`, `\"2719 kg/m^3\"`, `\"896 J/(kg K)\"`); units combine with `*`, `/`, "
        "spaces, `^n` and "
-       "parentheses, with the prefixes T G M k c m u n p. Temperatures are absolute (K). Unknown keys are "
+       "parentheses, with the prefixes T G M k c m u n p. A string without a unit (`\"0.35\"`) is an error "
+       "for a key with a dimension: write the unit, or the number (`0.35`) for SI. Temperatures are "
+       "absolute (K). Unknown keys are "
        "errors. "
        "Any key can be overridden on the command line with `--set key.path=value` (the value is read as a "
        "TOML value, "

@@ -45,7 +45,8 @@ struct Quantity {
 // Throws std::invalid_argument with a message naming the offending token.
 Quantity parse_unit(std::string_view expression);
 
-// "19.75 mm" -> 0.01975 m. A bare number ("0.01975") is taken as SI with the expected dimension.
+// "19.75 mm" -> 0.01975 m. A bare number ("0.01975") comes back dimensionless; the deck refuses it for a
+// key with a dimension (a string carries a unit, so one without is a unit left out).
 // Throws std::invalid_argument when the text is not a number with a unit.
 Quantity parse_quantity(std::string_view text);
 
