@@ -15,7 +15,11 @@ Positions are reference positions (points − displacement). The notch is read f
 material.yield_stress of resolved.toml); the largest ligament σ1 of the snapshots before the first one with a
 cracked particle (damage > 0: a crack disc placed, with a cohesive law before its ties open) and that peak
 over the threshold; when that first cracked snapshot came; and from summary.json the cohesive ties placed and
-opened and the first separated link. A peak between two snapshots is missed: with snapshots Δt apart, a
+opened and the first separated link. Where the peak sits on the flow surface (flow_state; the law of
+resolved.toml): σ1 / σ_eq of the ligament particle with the peak, its ε_p and g(ε_p) = σ0 (1 + ε_p/ε0)^N, and
+σ_eq / g with the plastic strain rate ε̇0 (σ_eq / g)^m it means: a yielding ligament's σ1 cannot pass
+(σ1 / σ_eq) g (ε̇_p / ε̇0)^(1/m), so a threshold near that ceiling is reached or missed by a few percent of
+constraint or rate. A peak between two snapshots is missed: with snapshots Δt apart, a
 margin within the stress's change over Δt of 1 is not decided by the table (the first-crack columns are).
 --plot PNG: the ligament's σ1 against time for every run, with each run's threshold and first crack.
 """
@@ -30,7 +34,8 @@ import fracture  # noqa: E402
 import script_args  # noqa: E402
 from detfrac_vtu import read_pvd, read_vtu, stress_tensors  # noqa: E402
 
-COLUMNS = ("t_s", "near_s1_Pa", "near_ep", "lig_s1_Pa", "lig_ep", "far_s1_Pa", "damage_max")
+COLUMNS = ("t_s", "near_s1_Pa", "near_ep", "lig_s1_Pa", "lig_ep", "far_s1_Pa", "damage_max", "lig_peak_seq_Pa",
+           "lig_peak_ep")
 
 
 def snapshot_row(t_s, snap, zc_m, half_m, window_m):
@@ -42,14 +47,21 @@ def snapshot_row(t_s, snap, zc_m, half_m, window_m):
     near = (np.abs(th) < np.radians(20)) & (dz < half_m + window_m)
     lig = near & (np.abs(th) < 1e-3) & (dz <= half_m)
     far = (dz > half_m + 0.1) & (dz < half_m + 0.2)
-    s1 = np.linalg.eigvalsh(stress_tensors(F["stress"]))[:, 2]
+    S = stress_tensors(F["stress"])
+    s1 = np.linalg.eigvalsh(S)[:, 2]
     ep = F["plastic_strain"][:, 0] if "plastic_strain" in F else np.zeros(len(s1))
     damage = float(np.max(F["damage"])) if "damage" in F else float("nan")
 
     def mx(a, m):
         return float(a[m].max()) if m.any() else float("nan")
 
-    return (t_s, mx(s1, near), mx(ep, near), mx(s1, lig), mx(ep, lig), mx(s1, far), damage)
+    # the stress state and plastic strain of the ligament particle with the largest σ1 (flow_state)
+    seq = ep_at = float("nan")
+    if lig.any():
+        i = np.flatnonzero(lig)[np.argmax(s1[lig])]
+        dev = S[i] - np.trace(S[i]) / 3 * np.eye(3)
+        seq, ep_at = float(np.sqrt(1.5 * np.sum(dev * dev))), float(ep[i])
+    return (t_s, mx(s1, near), mx(ep, near), mx(s1, lig), mx(ep, lig), mx(s1, far), damage, seq, ep_at)
 
 
 def initiation(rows, threshold_Pa):
@@ -65,10 +77,37 @@ def initiation(rows, threshold_Pa):
     before = [r for r in before if not np.isnan(r[3])]
     if not before:
         return {"peak_Pa": float("nan"), "peak_t_s": float("nan"), "peak_ep": float("nan"),
-                "margin": float("nan"), "first_crack_t_s": first}
+                "margin": float("nan"), "first_crack_t_s": first, "peak_seq_Pa": float("nan"),
+                "peak_particle_ep": float("nan")}
     best = max(before, key=lambda r: r[3])
     return {"peak_Pa": best[3], "peak_t_s": best[0], "peak_ep": best[4], "margin": best[3] / threshold_Pa,
-            "first_crack_t_s": first}
+            "first_crack_t_s": first, "peak_seq_Pa": best[7], "peak_particle_ep": best[8]}
+
+
+def flow_state(peak, law):
+    """Where the ligament's peak sits on the material's flow surface (methods.md §1.4, the thermo_viscoplastic
+    law of resolved.toml): σ1 / σ_eq of the peak particle (1 in uniaxial hoop tension, 2/√3 = 1.155 in plane
+    strain), the rate-independent flow stress g = σ0 (1 + ε_p/ε0)^N at its ε_p and the reference temperature
+    (the ligament's adiabatic heating at ε_p ~ 0.01 is about 1 K, a softening under 0.1 %), σ_eq / g and the
+    plastic strain rate the power law gives for it, ε̇0 (σ_eq / g)^m (none when σ_eq ≤ g). The Cauchy stress
+    stands for the law's Kirchhoff stress (J within a percent of 1 in the ligament). None without the law."""
+    if law is None or not np.isfinite(peak.get("peak_seq_Pa", float("nan"))) or not peak["peak_seq_Pa"] > 0:
+        return None
+    g = law["s0"] * (1 + max(peak["peak_particle_ep"], 0.0) / law["eps0"]) ** law["N"]
+    over = peak["peak_seq_Pa"] / g
+    return {"s1_over_seq": peak["peak_Pa"] / peak["peak_seq_Pa"], "g_Pa": g, "seq_over_g": over,
+            "rate_1_s": law["rate0"] * over ** law["m"] if over > 1 else None}
+
+
+def flow_law_of(out):
+    """The thermo_viscoplastic law's σ0, ε0, N, m, ε̇0 from a run's resolved.toml, or None."""
+    resolved = (out / "resolved.toml").read_text() if (out / "resolved.toml").is_file() else ""
+    if fracture.deck_value(resolved, "material", "model") != "thermo_viscoplastic":
+        return None
+    keys = {"s0": "yield_stress", "eps0": "reference_plastic_strain", "N": "hardening_exponent",
+            "m": "rate_sensitivity", "rate0": "reference_strain_rate"}
+    law = {k: fracture.deck_value(resolved, "material", v) for k, v in keys.items()}
+    return law if all(isinstance(v, float) for v in law.values()) else None
 
 
 def threshold_of(out):
@@ -113,8 +152,10 @@ def main(argv):
     histories = {out: history(out, a.window * 1e-3) for out in outs}
 
     if a.initiation:
-        head = ("run", "threshold (MPa)", "ligament peak σ1 before the first crack (MPa)", "at (µs)", "ε_p there",
-                "peak / threshold", "first cracked snapshot (µs)", "ties placed / opened", "first separated link (µs)")
+        head = ("run", "threshold (MPa)", "ligament peak σ1 before the first crack (MPa)", "at (µs)",
+                "ligament's largest ε_p then", "peak / threshold", "σ1 / σ_eq of the peak particle",
+                "its ε_p; g(ε_p) (MPa)", "σ_eq / g; ε̇_p (1/s)", "first cracked snapshot (µs)",
+                "ties placed / opened", "first separated link (µs)")
         if a.markdown:
             print("| " + " | ".join(head) + " |")
             print("|" + "---|" * len(head))
@@ -126,9 +167,16 @@ def main(argv):
             coh = fr.get("cohesive") or {}
             ties = f"{coh['ties']} / {coh['open_ties']}" if "ties" in coh else "—"
             sep = fr.get("first_break_time_s") if fr else None
+            f = flow_state(r, flow_law_of(out))
+            if f is None:
+                state = ("—", "—", "—")
+            else:
+                rate = "none" if f["rate_1_s"] is None else f"{f['rate_1_s']:.2g}"
+                state = (f"{f['s1_over_seq']:.3f}", f"{r['peak_particle_ep']:.4f}; {f['g_Pa'] / 1e6:.0f}",
+                         f"{f['seq_over_g']:.3f}; {rate}")
             cells = (out.name, f"{thresholds[out] / 1e6:.0f}", f"{r['peak_Pa'] / 1e6:.0f}", us(r["peak_t_s"]),
-                     f"{r['peak_ep']:.4f}", f"{r['margin']:.3f}", us(r["first_crack_t_s"]), ties,
-                     us(sep) if fr else "—")
+                     f"{r['peak_ep']:.4f}", f"{r['margin']:.3f}") + state + (us(r["first_crack_t_s"]), ties,
+                                                                             us(sep) if fr else "—")
             print(("| " + " | ".join(cells) + " |") if a.markdown else "  ".join(cells))
     else:
         for out in outs:
@@ -136,7 +184,7 @@ def main(argv):
                 print(f"# {out}")
             print("t (us)   near-notch max s1 (MPa)  max eps_p   ligament max s1 (MPa)  max eps_p   "
                   "far-wall max s1 (MPa)")
-            for t, n1, ne, l1, le, f1, _ in histories[out]:
+            for t, n1, ne, l1, le, f1, *_ in histories[out]:
                 print(f"{t * 1e6:7.1f}  {n1 / 1e6:23.0f}  {ne:9.3f}  {l1 / 1e6:21.0f}  {le:9.3f}  {f1 / 1e6:21.0f}")
 
     if a.plot:
