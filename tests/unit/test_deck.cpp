@@ -78,6 +78,7 @@ TEST(Deck, UnitlessStringIsRefusedForADimensionedKey) {
                {"deck.toml:2", "time.end", "\"0.35\" has no unit", "time", "number 0.35 (in s)"});
   expect_error("[notch]\ntheta = \"1.5\"\n", {"notch.theta", "has no unit", "(in rad)"});
   expect_error("", {"time.end", "has no unit"}, {"time.end=\"0.35\""});
+  expect_error("[tube]\nlength = \"3 m/m\"\n", {"tube.length", "\"3 m/m\" is dimensionless", "(in m)"});
   // the number stays SI, and the string with its unit is read as before
   EXPECT_DOUBLE_EQ(deck::load_text("[time]\nend = 0.35\n", "d.toml").value.time.end_s, 0.35);
   EXPECT_NEAR(deck::load_text("[time]\nend = \"0.35 ms\"\n", "d.toml").value.time.end_s, 3.5e-4, 1e-18);

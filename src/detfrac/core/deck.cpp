@@ -819,12 +819,13 @@ class Validator {
             // A string is how a deck carries a unit (DESIGN.md), so one without it is a unit left out, not
             // an SI value: "0.35" meant as 0.35 ms would otherwise run a thousand times longer.
             if (q.dim == units::dimensionless() && !(spec.dim == units::dimensionless())) {
+              const bool bare = s->get().find_first_not_of("0123456789+-.eE \t") == std::string::npos;
               error(where, path,
-                    fmt::format("\"{}\" has no unit; write the {} with its unit (such as {}) or as the "
-                                "number {} (in {})",
-                                s->get(), units::describe(spec.dim),
-                                spec.default_literal.empty() ? "\"1 " + unit + "\"" : spec.default_literal,
-                                format_number(q.value_si), unit));
+                    fmt::format(
+                        "\"{}\" {}; write the {} with its unit (such as {}) or as the number {} (in {})",
+                        s->get(), bare ? "has no unit" : "is dimensionless", units::describe(spec.dim),
+                        spec.default_literal.empty() ? "\"1 " + unit + "\"" : spec.default_literal,
+                        format_number(q.value_si), unit));
               return std::nullopt;
             }
             if (!(q.dim == spec.dim)) {
